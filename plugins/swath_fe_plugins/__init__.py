@@ -1,0 +1,1 @@
+"""First-party swath-fe exporter plugins (one module per format)."""

@@ -1,0 +1,296 @@
+"""CalculiX (``ccx``) exporter: an Abaqus-style static deck, one step per load case.
+
+Files, for ``basename = B``:
+
+* ``B.inp`` -- the model: ``*NODE``, ``*ELEMENT`` (S3 for triangles, S4 or S4R for
+  quadrilaterals), element sets, ``*MATERIAL``, ``*SHELL SECTION`` per thickness,
+  3-2-1 ``*BOUNDARY`` supports on the node set ``SUPPORTS``, and one ``*STEP`` /
+  ``*STATIC`` per case that ``*INCLUDE``s the case's loads and prints the support
+  reactions with ``*NODE PRINT, NSET=SUPPORTS, TOTALS=YES`` (``RF``).
+* ``B_<case>.loads.inp`` per case -- ``*DLOAD, OP=NEW`` face pressures and
+  ``*CLOAD, OP=NEW`` nodal forces (``OP=NEW`` so a step does not inherit the previous
+  case's loads).
+
+Run it with ``ccx -i B`` inside the output directory (the includes are relative).
+
+Sign of the pressure: ccx's ``*DLOAD ... P`` on S3/S4 pushes ALONG the element
+normal, which follows the node order (right-hand rule).  The container's face
+normals (same node order) point out of the hull and its ``face_pressure`` is
+positive INTO the hull, so the deck carries ``P = -face_pressure``.  (``*DSLOAD``
+with SPOS would have the opposite sign; it is not used.)  ``tests/test_calculix.py``
+proves this by running ccx: the support reactions equal minus the applied resultant.
+
+Why write the deck by hand: meshio's Abaqus writer maps quads to CAX4P and writes
+floats too long for ccx's ``*NODE`` reader (see the project's fe-notes).  Floats here
+use ``.10e`` (11 significant digits).
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from swath_fe._io import atomic_path
+from swath_fe.exporters import Exporter
+from swath_fe.loadcases.container import LoadCaseSet
+
+from ._fe_common import Supports, choose_supports, material, thickness_groups
+
+LOG = logging.getLogger(__name__)
+
+#: Float format of every real number in the deck (ccx rejects 22-character floats).
+FLOAT = "{:.10e}"
+#: Ids per data line of *NSET / *ELSET (ccx reads at most 16 entries a line).
+IDS_PER_LINE = 16
+SUPPORT_SET = "SUPPORTS"
+
+
+def _ids_lines(ids: Iterable[int]) -> list[str]:
+    ids = [str(int(i)) for i in ids]
+    return [", ".join(ids[k:k + IDS_PER_LINE]) for k in range(0, len(ids), IDS_PER_LINE)]
+
+
+def _set_name(name: str) -> str:
+    # ccx upper-cases set names and stops at 80 characters; keep them unique and legal.
+    return re.sub(r"[^A-Za-z0-9_]", "_", name).upper()[:80]
+
+
+def loads_filename(basename: str, case_name: str) -> str:
+    """File name of the include holding one case's loads."""
+    return f"{basename}_{case_name}.loads.inp"
+
+
+class CalculixExporter(Exporter):
+    """Static CalculiX deck with per-element ``*DLOAD`` pressures and ``*CLOAD`` nodal loads.
+
+    Options
+    -------
+    thickness : float, m, optional
+        Shell thickness for every element (default: the mesh's, else 0.01 m).
+    material : dict, optional
+        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel 2.1e11, 0.3, 7850.
+    quad_element : {'S4', 'S4R'}
+        Element type of quadrilaterals (default 'S4'); triangles are S3.
+    supports : (3,) int, optional
+        0-based node indices A, B, C of the 3-2-1 supports (default: chosen
+        automatically among unloaded nodes, far apart and non-collinear).
+    node_file : bool
+        Add ``*NODE FILE`` U and ``*EL FILE`` S output to the .frd (default True).
+    """
+
+    name = "calculix"
+    extensions = (".inp",)
+    description = "CalculiX/Abaqus-style static shell deck, one *STEP per case, 3-2-1 supports"
+
+    def export(self, case_set: LoadCaseSet, out_dir: Path, *, basename: str, thickness: float | None = None,
+               material: Mapping[str, Any] | None = None, quad_element: str = "S4",
+               supports: Sequence[int] | None = None, node_file: bool = True) -> list[Path]:
+        if quad_element not in ("S4", "S4R"):
+            raise ValueError(f"quad_element must be 'S4' or 'S4R', got {quad_element!r}")
+        out_dir = Path(out_dir)
+        sup = choose_supports(case_set, nodes=supports)
+        mat = _material_constants(case_set, material)
+        written = []
+        for case in case_set.cases:
+            path = out_dir / loads_filename(basename, case.name)
+            with atomic_path(path) as tmp:
+                tmp.write_text(self._loads_text(case_set, case), encoding="ascii")
+            written.append(path)
+        deck = out_dir / f"{basename}.inp"
+        with atomic_path(deck) as tmp:
+            tmp.write_text(self._deck_text(case_set, basename=basename, supports=sup, mat=mat,
+                                           thickness=thickness, quad_element=quad_element, node_file=node_file),
+                           encoding="ascii")
+        LOG.info("calculix deck %s: %d steps, supports at nodes %s", deck, len(case_set), sup.nodes)
+        return [deck, *written]
+
+    # -- text builders ---------------------------------------------------------------
+    @staticmethod
+    def _loads_text(case_set: LoadCaseSet, case: Any) -> str:
+        mesh = case_set.mesh
+        lines = [f"** loads of case {case.name}; P = -face_pressure (ccx P pushes along the element normal)",
+                 "*DLOAD, OP=NEW"]
+        p = case.face_pressure
+        nz = np.flatnonzero(p != 0.0)
+        if nz.size == 0:
+            # OP=NEW still has to clear the previous step's pressures.
+            nz = np.array([0])
+        eid = mesh.element_ids
+        lines += [f"{eid[i]}, P, {FLOAT.format(-p[i])}" for i in nz]
+        lines.append("*CLOAD, OP=NEW")
+        F = case.nodal_force
+        nid = mesh.node_ids
+        cl = [f"{nid[n]}, {d + 1}, {FLOAT.format(F[n, d])}" for n, d in zip(*np.nonzero(F))]
+        lines += cl or [f"{nid[0]}, 1, {FLOAT.format(0.0)}"]
+        return "\n".join(lines) + "\n"
+
+    @staticmethod
+    def _deck_text(case_set: LoadCaseSet, *, basename: str, supports: Supports, mat: Mapping[str, float],
+                   thickness: float | None, quad_element: str, node_file: bool) -> str:
+        mesh = case_set.mesh
+        nid, eid = mesh.node_ids, mesh.element_ids
+        # ccx reads at most 132 characters a line, comments included.
+        L = [line[:132] for line in (
+            "*HEADING", f"swath-fe load cases {basename}: {len(case_set)} static step(s)",
+            f"** time convention {case_set.metadata.get('convention', '')}",
+            f"** phase reference: {case_set.metadata.get('phase_reference', '')}",
+            "** units: m, N, Pa, kg; pressure sign: P = -face_pressure (face_pressure positive into the hull)",
+            "*NODE, NSET=NALL")]
+        L += [f"{i}, {FLOAT.format(x)}, {FLOAT.format(y)}, {FLOAT.format(z)}" for i, (x, y, z) in zip(nid, mesh.points)]
+        block_sets = []
+        for k, (cell_type, conn, sl) in enumerate(mesh.iter_blocks()):
+            etype = "S3" if cell_type == "tri" else quad_element
+            name = f"EB{k + 1}_{etype}"
+            block_sets.append(name)
+            L.append(f"*ELEMENT, TYPE={etype}, ELSET={name}")
+            L += [f"{e}, " + ", ".join(str(nid[n]) for n in row) for e, row in zip(eid[sl], conn)]
+        L.append("*ELSET, ELSET=EALL")
+        L += _ids_lines(eid)
+        groups = thickness_groups(mesh, thickness=thickness)
+        used = {"EALL", "NALL", SUPPORT_SET, *block_sets, *(f"T{k + 1}" for k in range(len(groups)))}
+        for name, idx in mesh.cell_sets.items():
+            sname = _set_name(name)
+            if sname in used:
+                raise ValueError(f"cell set {name!r} maps to the CalculiX set name {sname!r}, which is taken")
+            used.add(sname)
+            if not len(idx):
+                LOG.warning("calculix: cell set %r is empty and is not written", name)
+                continue
+            L.append(f"*ELSET, ELSET={sname}")
+            L += _ids_lines(eid[np.sort(idx)])
+        L += ["*MATERIAL, NAME=SHELLMAT", "*ELASTIC", f"{FLOAT.format(mat['E'])}, {FLOAT.format(mat['nu'])}",
+              "*DENSITY", FLOAT.format(mat["rho"])]
+        for k, (t, idx) in enumerate(groups):
+            L.append(f"*ELSET, ELSET=T{k + 1}")
+            L += _ids_lines(eid[idx])
+            L += [f"*SHELL SECTION, ELSET=T{k + 1}, MATERIAL=SHELLMAT", FLOAT.format(t)]
+        a, b, c = supports.nodes
+        L += [f"** 3-2-1 supports (statically determinate); nodes carry load: {supports.loaded}",
+              f"*NSET, NSET={SUPPORT_SET}", f"{nid[a]}, {nid[b]}, {nid[c]}", "*BOUNDARY"]
+        for node, dofs in zip(supports.nodes, supports.dofs):
+            L += [f"{nid[node]}, {d}, {d}" for d in dofs]
+        for k, case in enumerate(case_set.cases):
+            L += [f"** step {k + 1}: case {case.name}",
+                  "*STEP", "*STATIC",
+                  f"*INCLUDE, INPUT={loads_filename(basename, case.name)}",
+                  f"*NODE PRINT, NSET={SUPPORT_SET}, TOTALS=YES", "RF"]
+            if node_file:
+                L += ["*NODE FILE", "U", "*EL FILE", "S"]
+            L.append("*END STEP")
+        return "\n".join(L) + "\n"
+
+
+def _material_constants(case_set: LoadCaseSet, overrides: Mapping[str, Any] | None) -> dict[str, float]:
+    return material(case_set, overrides)
+
+
+_FLOAT_RE = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?"
+# ccx 2.20 writes no step headers to the .dat file, only the total time of each
+# block; our decks use *STATIC with its default unit step time, so the block at
+# total time t belongs to step ceil(t).
+_TIME_RE = re.compile(r"and time\s+(" + _FLOAT_RE + ")", re.IGNORECASE)
+
+
+def _step_of(line: str, dat_path: Any) -> int:
+    m = _TIME_RE.search(line)
+    if not m:
+        raise ValueError(f"{dat_path}: no time on line {line!r}")
+    t = float(m.group(1).replace("D", "E").replace("d", "e"))
+    return max(1, int(np.ceil(t - 1e-9)))
+
+
+def _floats(line: str) -> list[float]:
+    return [float(v.replace("D", "E").replace("d", "e")) for v in re.findall(_FLOAT_RE, line)]
+
+
+def read_ccx_node_forces(dat_path: str | Path, *, nset: str = SUPPORT_SET) -> dict[int, dict[int, np.ndarray]]:
+    """Per-node ``RF`` of a node set, per step, from a ccx ``.dat`` file.
+
+    Parameters
+    ----------
+    dat_path : path-like
+    nset : str
+        Node set name (case-insensitive).
+
+    Returns
+    -------
+    dict of int -> dict of int -> (3,) float, N
+        ``{step: {node label: (fx, fy, fz)}}``; the last increment of a step wins.
+
+    Notes
+    -----
+    ccx's RF is the internal nodal force at every DOF of the set, so at a loaded
+    support node it includes the load applied there: keep supports on unloaded
+    nodes (the exporter does when it can) for RF to equal the reactions.
+    """
+    lines = Path(dat_path).read_text(errors="replace").splitlines()
+    head = re.compile(rf"^\s*forces \(fx,fy,fz\) for set {re.escape(nset)} and time", re.IGNORECASE)
+    out: dict[int, dict[int, np.ndarray]] = {}
+    i = 0
+    while i < len(lines):
+        if head.search(lines[i]):
+            step = _step_of(lines[i], dat_path)
+            block: dict[int, np.ndarray] = {}
+            j = i + 1
+            while j < len(lines) and not lines[j].strip():
+                j += 1
+            while j < len(lines) and lines[j].strip():
+                vals = lines[j].split()
+                if len(vals) != 4:
+                    break
+                block[int(vals[0])] = np.array(_floats(" ".join(vals[1:])))
+                j += 1
+            out[step] = block
+            i = j
+        i += 1
+    if not out:
+        raise ValueError(f"{dat_path}: no 'forces' block for set {nset}")
+    return out
+
+
+def read_ccx_reactions(dat_path: str | Path, *, nset: str = SUPPORT_SET) -> dict[int, np.ndarray]:
+    """Total support reactions per step from a ccx ``.dat`` file.
+
+    Parameters
+    ----------
+    dat_path : path-like
+        The ``.dat`` file of a run whose steps have ``*NODE PRINT, NSET=nset,
+        TOTALS=YES`` with ``RF`` (as the decks of :class:`CalculixExporter`).
+    nset : str
+        Node set name (case-insensitive).
+
+    Returns
+    -------
+    dict of int -> (3,) float, N
+        ``{step number (1-based): total force (fx, fy, fz) on the set}``.  Steps are
+        identified by total time, assuming unit step times (the *STATIC default);
+        if a step has several increments, the last one is kept.
+
+    Raises
+    ------
+    ValueError
+        If the file has no total-force block for ``nset``.
+    """
+    lines = Path(dat_path).read_text(errors="replace").splitlines()
+    head = re.compile(rf"total force \(fx,fy,fz\) for set {re.escape(nset)} and time", re.IGNORECASE)
+    out: dict[int, np.ndarray] = {}
+    i = 0
+    while i < len(lines):
+        if head.search(lines[i]):
+            step = _step_of(lines[i], dat_path)
+            j = i + 1
+            while j < len(lines) and not lines[j].strip():
+                j += 1
+            vals = _floats(lines[j]) if j < len(lines) else []
+            if len(vals) < 3:
+                raise ValueError(f"{dat_path}: cannot read the total force after line {i + 1}")
+            out[step] = np.array(vals[:3])
+            i = j
+        i += 1
+    if not out:
+        raise ValueError(f"{dat_path}: no 'total force' block for set {nset}")
+    return out

@@ -1,0 +1,163 @@
+"""Nastran exporter: SOL 101 deck, one SUBCASE per load case.
+
+One file ``<basename>.bdf``: executive and case control (``SOL 101``, ``SPC = 1``,
+one ``SUBCASE`` per case with ``LOAD = <sid>``), then the bulk data: ``GRID``,
+``CTRIA3``/``CQUAD4``, ``PSHELL`` per thickness, ``MAT1`` (steel by default),
+``SPC1`` 3-2-1 supports, and per case ``PLOAD4`` per loaded element plus ``FORCE``
+per loaded node, all with the case's load set id.
+
+Real numbers are written in large-field format (``GRID*``, 16-character fields,
+10 significant digits) so coordinates and loads keep their precision; cards with
+integers only use small-field format.
+
+Sign of the pressure: a ``PLOAD4`` on a CTRIA3/CQUAD4 with the direction fields
+blank acts along the element normal given by the right-hand rule on G1-G2-G3
+(positive pressure along +normal).  The element node order here is the container's,
+whose normals point out of the hull, while ``face_pressure`` is positive INTO the
+hull, so ``PLOAD4`` carries ``P = -face_pressure``.  ``tests/test_exporters.py``
+reads the deck back with an independent parser and checks that the sum of PLOAD4
+(along +normal) and FORCE equals the container's ``-sum(p n A) + sum(F)``.  (No
+Nastran solver is available here; the +normal convention is the documented one.)
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from swath_fe._io import atomic_path
+from swath_fe.exporters import Exporter
+from swath_fe.loadcases.container import LoadCaseSet
+
+from ._fe_common import choose_supports, material, thickness_groups
+
+LOG = logging.getLogger(__name__)
+
+SPC_SID = 1
+#: Load set ids are LOAD_SID_BASE + case index (1-based), away from the SPC set id.
+LOAD_SID_BASE = 100
+MID = 1
+
+
+def _real16(x: float) -> str:
+    # 16 characters exactly, always with a decimal point and an exponent.
+    return f"{x:16.9E}"
+
+
+def _field16(v: Any) -> str:
+    if v is None:
+        return " " * 16
+    if isinstance(v, (float, np.floating)):
+        return _real16(float(v))
+    return f"{v!s:<16}"[:16]
+
+
+def _field8(v: Any) -> str:
+    if v is None:
+        return " " * 8
+    s = str(v)
+    if len(s) > 8:
+        raise ValueError(f"value {v!r} does not fit an 8-character Nastran field")
+    return f"{s:<8}"
+
+
+def large_card(name: str, fields: Sequence[Any]) -> list[str]:
+    """Lines of a large-field card ``NAME*`` (4 fields of 16 characters a line)."""
+    lines = []
+    fields = list(fields)
+    for k in range(0, max(len(fields), 1), 4):
+        head = f"{name + '*':<8}" if k == 0 else f"{'*':<8}"
+        lines.append((head + "".join(_field16(v) for v in fields[k:k + 4])).rstrip())
+    return lines
+
+
+def small_card(name: str, fields: Sequence[Any]) -> list[str]:
+    """Lines of a small-field card (8 fields of 8 characters a line)."""
+    lines = []
+    fields = list(fields)
+    for k in range(0, max(len(fields), 1), 8):
+        head = f"{name:<8}" if k == 0 else f"{'+':<8}"
+        lines.append((head + "".join(_field8(v) for v in fields[k:k + 8])).rstrip())
+    return lines
+
+
+class NastranExporter(Exporter):
+    """Nastran SOL 101 bulk data with PLOAD4 face pressures and FORCE nodal loads.
+
+    Options
+    -------
+    thickness : float, m, optional
+        Shell thickness for every element (default: the mesh's, else 0.01 m).
+    material : dict, optional
+        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel.
+    supports : (3,) int, optional
+        0-based node indices of the 3-2-1 supports (default: chosen automatically,
+        as for CalculiX).
+    """
+
+    name = "nastran"
+    extensions = (".bdf",)
+    description = "Nastran SOL 101 deck: GRID, CTRIA3/CQUAD4, PSHELL, MAT1, PLOAD4 + FORCE, one SUBCASE per case"
+
+    def export(self, case_set: LoadCaseSet, out_dir: Path, *, basename: str, thickness: float | None = None,
+               material: Mapping[str, Any] | None = None, supports: Sequence[int] | None = None) -> list[Path]:
+        path = Path(out_dir) / f"{basename}.bdf"
+        text = _deck(case_set, basename=basename, thickness=thickness, mat_overrides=material, supports=supports)
+        with atomic_path(path) as tmp:
+            tmp.write_text(text, encoding="ascii")
+        LOG.info("nastran: wrote %s (%d subcases)", path, len(case_set))
+        return [path]
+
+
+def _deck(cs: LoadCaseSet, *, basename: str, thickness: float | None, mat_overrides: Mapping[str, Any] | None,
+          supports: Sequence[int] | None) -> str:
+    mesh = cs.mesh
+    nid, eid = mesh.node_ids, mesh.element_ids
+    mat = material(cs, mat_overrides)
+    sup = choose_supports(cs, nodes=supports)
+    comments = [f"swath-fe load cases {basename}: {len(cs)} subcase(s); units m, N, Pa, kg",
+                f"time convention {cs.metadata.get('convention', '')}",
+                f"phase reference: {cs.metadata.get('phase_reference', '')}",
+                "PLOAD4 P = -face_pressure: PLOAD4 acts along the element normal (G1-G2-G3),",
+                "face_pressure is positive into the hull, element normals point out of it"]
+    # Fixed-format decks stop at column 80, comments included.
+    L = [f"$ {line}"[:80] for line in comments]
+    L += ["SOL 101", "CEND", f"TITLE = swath-fe load cases {basename}", "ECHO = NONE",
+         f"SPC = {SPC_SID}", "DISPLACEMENT = ALL", "SPCFORCES = ALL", "OLOAD = ALL"]
+    for k, case in enumerate(cs.cases):
+        L += [f"SUBCASE {k + 1}", f"  LABEL = {case.name}"[:72], f"  LOAD = {LOAD_SID_BASE + k + 1}"]
+    L += ["BEGIN BULK", "PARAM,AUTOSPC,YES"]
+    for i, x in zip(nid, mesh.points):
+        L += large_card("GRID", [int(i), None, float(x[0]), float(x[1]), float(x[2])])
+    L += large_card("MAT1", [MID, float(mat["E"]), None, float(mat["nu"]), float(mat["rho"])])
+    pid = np.zeros(mesh.n_faces, dtype=np.int64)
+    for k, (t, idx) in enumerate(thickness_groups(mesh, thickness=thickness)):
+        pid[idx] = k + 1
+        # MID2 = MID3 = MID: bending and transverse shear from the same material.
+        L += large_card("PSHELL", [k + 1, MID, float(t), MID, None, MID])
+    for cell_type, conn, sl in mesh.iter_blocks():
+        card = "CTRIA3" if cell_type == "tri" else "CQUAD4"
+        for e, p, row in zip(eid[sl], pid[sl], conn):
+            L += small_card(card, [int(e), int(p), *(int(nid[n]) for n in row)])
+    for node, dofs in zip(sup.nodes, sup.dofs):
+        L += small_card("SPC1", [SPC_SID, "".join(str(d) for d in dofs), int(nid[node])])
+    for k, case in enumerate(cs.cases):
+        sid = LOAD_SID_BASE + k + 1
+        L.append(f"$ load set {sid}: case {case.name}")
+        p = case.face_pressure
+        for i in np.flatnonzero(p != 0.0):
+            L += large_card("PLOAD4", [sid, int(eid[i]), float(-p[i])])
+        F = case.nodal_force
+        mag = np.linalg.norm(F, axis=1)
+        loaded = np.flatnonzero(mag > 0.0)
+        for n in loaded:
+            u = F[n] / mag[n]
+            L += large_card("FORCE", [sid, int(nid[n]), 0, float(mag[n]), float(u[0]), float(u[1]), float(u[2])])
+        if not loaded.size and not np.any(p != 0.0):
+            # A SUBCASE must reference an existing load set, even for an empty case.
+            L += large_card("FORCE", [sid, int(nid[0]), 0, 0.0, 1.0, 0.0, 0.0])
+    L.append("ENDDATA")
+    return "\n".join(L) + "\n"
