@@ -6,9 +6,9 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: run test test-all bench clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml plugins/pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[test]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[test]' -e ./plugins
 	@touch $(STAMP)
 
 run: $(STAMP)

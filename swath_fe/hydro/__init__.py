@@ -1,0 +1,22 @@
+"""2D linear potential-flow section solver (Frank close-fit, twin-hull symmetry).
+
+Public API::
+
+    Section(points, *, mirror=False, n_panels=None, panel_size=None, ...)
+    solve(section, omega, *, rho=1025.0, g=9.81, irregular_removal=True,
+          gap_damping=0.0) -> SectionSolution
+    find_resonances(section, omega_min, omega_max, ...) -> list[Resonance]
+"""
+
+from .section import Section
+from .solver import MODES, POTENTIALS, PanelResolutionWarning, Panels, SectionSolution, solve
+
+__all__ = [
+    "MODES",
+    "POTENTIALS",
+    "PanelResolutionWarning",
+    "Panels",
+    "Section",
+    "SectionSolution",
+    "solve",
+]

@@ -1,0 +1,236 @@
+"""Near-trapped gap resonances of twin-hull sections: location and quality factor.
+
+Between two surface-piercing hulls, 2D potential flow has standing waves that
+leak only weakly under the hulls.  Each is a pole of the linear response at a
+complex frequency w_p = w_r - i w_r / (2 Q) (lower half plane for e^{-i w t}).
+With Q of 1e3 to 1e7, a frequency grid steps over them unless it looks.
+
+The finder works on the boundary-integral system itself rather than on a
+response: at a pole the system matrix A(w) is singular, so one of its
+eigenvalues lambda(w) passes through zero at w_p.  lambda is analytic and
+varies on the scale of the geometry, not of 1/Q, so a coarse scan of
+min |lambda| over the band finds every candidate, and a few secant steps on
+lambda(w), sampled on the real axis, give the complex root w_p.  Irregular
+frequencies do not appear: the interior-waterplane unknowns keep the system
+regular there.  The root is then polished on the computed response itself
+(a zero of 1/f(w) for the leading mode's radiation force).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .section import Section
+from .solver import _Problem, _check_positive
+
+LOG = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Resonance:
+    """One near-trapped resonance.
+
+    Attributes
+    ----------
+    omega : float, rad/s
+        Resonant frequency Re(w_p).
+    q_factor : float
+        Quality factor Re(w_p) / (-2 Im(w_p)); the response peak's half-power
+        width is omega / q_factor.
+    pole : complex, rad/s
+        The complex pole w_p.
+    symmetry : str
+        'even' (heave-like, symmetric about y = 0), 'odd' (sway/roll-like) or
+        'none' for an unmirrored section.
+    wavelength : float, m
+        Deep-water wavelength 2 pi g / omega^2 at the resonance.
+    """
+
+    omega: float
+    q_factor: float
+    pole: complex
+    symmetry: str
+    wavelength: float
+
+    @property
+    def half_width(self) -> float:
+        """-Im(w_p), rad/s: half the half-power bandwidth."""
+        return -self.pole.imag
+
+
+class _EigenTracker:
+    def __init__(self, prob: _Problem, g: float, cls: int):
+        self.prob, self.g, self.cls = prob, g, cls
+        self.calls = 0
+
+    def matrix(self, w: float):
+        K = w * w / self.g
+        return self.prob.assemble(self.prob.influence(K)[self.cls], K)
+
+    def eig(self, w: float) -> np.ndarray:
+        self.calls += 1
+        return np.linalg.eigvals(self.matrix(w))
+
+    def nearest(self, w: float, target: complex) -> complex:
+        lam = self.eig(w)
+        return lam[np.argmin(np.abs(lam - target))]
+
+
+def _refine(tr: _EigenTracker, w0: float, lam0: complex, span: float, max_iter: int = 30):
+    """Complex root of the eigenvalue branch through (w0, lam0) by secant
+    steps on real-axis samples of the analytic function lambda(w)."""
+    h = span
+    wa, wb = w0 - h, w0 + h
+    la = tr.nearest(wa, lam0)
+    lb = tr.nearest(wb, lam0)
+    lm = lam0
+    wp = complex(w0)
+    for _ in range(max_iter):
+        # Quadratic through three real samples, root nearest the centre.
+        xs = np.array([wa, w0, wb]) - w0
+        coeffs = np.polyfit(xs, np.array([la, lm, lb]), 2)
+        roots = np.roots(coeffs) if abs(coeffs[0]) > 0 else np.array([-coeffs[2] / coeffs[1]])
+        r = roots[np.argmin(np.abs(roots))]
+        new = w0 + r
+        converged = abs(new - wp) <= 1e-12 * abs(new) + 1e-3 * abs(new.imag)
+        wp = new
+        if converged and h <= 50 * max(abs(wp.imag), 1e-9 * abs(wp.real)):
+            break
+        # Re-centre on Re(w_p) with a spacing that shrinks toward the width.
+        w_new = float(wp.real)
+        h = max(min(h, 4 * abs(w_new - w0) + 10 * abs(wp.imag)), 1e-8 * abs(w_new), 1e-9)
+        lm = tr.nearest(w_new, lm)
+        w0 = w_new
+        wa, wb = w0 - h, w0 + h
+        la = tr.nearest(wa, lm)
+        lb = tr.nearest(wb, lm)
+    return wp
+
+
+def _mode_response(prob: _Problem, g: float, cls: int, w: float) -> complex:
+    """Radiation force integral of the class's leading mode at frequency w:
+    sum phi n L over the half body for heave (even/unmirrored: sway is also
+    fine there) or sway (odd).  Analytic in w with the resonance's pole."""
+    K = w * w / g
+    mats = prob.influence(K)[cls]
+    nrm = prob.body.normals
+    k = 1 if (prob.mirror and cls == 0) else 0
+    v = (-1j * w * nrm[:, k])[:, None]
+    zero_g = np.zeros((prob.ng, 1), dtype=complex)
+    E = np.zeros((2, prob.src.n), dtype=complex)
+    Em = np.zeros((2, prob.src.n), dtype=complex) if prob.mirror else None
+    phi, _ = prob.solve_class(mats, K, 1.0 if cls == 0 else -1.0, v, zero_g, E, Em)
+    return complex(np.sum(phi[:, 0] * nrm[:, k] * prob.body.lengths))
+
+
+def _refine_response(prob: _Problem, g: float, cls: int, wp: complex, max_iter: int = 12) -> complex:
+    """Pole of the computed response itself: zero of 1/f(w) by quadratic
+    fits through real samples that close in on Re(w_p)."""
+    h = max(4 * abs(wp.imag), 1e-7 * abs(wp.real))
+    w0 = wp.real
+    for _ in range(max_iter):
+        xs = np.array([-h, 0.0, h])
+        inv = np.array([1.0 / _mode_response(prob, g, cls, w0 + x) for x in xs])
+        c = np.polyfit(xs, inv, 2)
+        roots = np.roots(c) if abs(c[0]) > 0 else np.array([-c[2] / c[1]])
+        r = roots[np.argmin(np.abs(roots))]
+        new = w0 + r
+        done = abs(new - wp) <= 1e-10 * abs(new) + 1e-4 * abs(new.imag)
+        wp = new
+        w0 = float(wp.real)
+        h = max(min(h, 2 * abs(wp.imag) + abs(r.real)), 1e-9 * abs(w0))
+        if done:
+            break
+    return wp
+
+
+def find_resonances(
+    section: Section,
+    omega_min: float,
+    omega_max: float,
+    *,
+    n_scan: int = 48,
+    g: float = 9.81,
+    irregular_removal: bool = True,
+    gap_damping: float = 0.0,
+    formulation: str = "potential",
+    q_min: float = 20.0,
+) -> list[Resonance]:
+    """Locate the sharp resonances of a section in a frequency band.
+
+    Parameters
+    ----------
+    section : Section
+    omega_min, omega_max : float, rad/s
+        The band, 0 < omega_min < omega_max.
+    n_scan : int, default 48
+        Scan points (uniform in omega) over the band.  They only need to
+        resolve the smooth variation of the system's eigenvalues, not the
+        resonance widths.
+    g : float, m/s^2
+    irregular_removal, gap_damping, formulation
+        As for :func:`swath_fe.hydro.solve`; the resonances are those of the
+        same discrete problem.
+    q_min : float, default 20
+        Report only poles with at least this quality factor (broad ones are
+        resolved by any frequency grid).
+
+    Returns
+    -------
+    list of Resonance, sorted by frequency.
+    """
+    if not isinstance(section, Section):
+        raise ValueError(f"section must be a swath_fe.hydro.Section, got {type(section).__name__}")
+    lo = _check_positive("omega_min", omega_min)
+    hi = _check_positive("omega_max", omega_max)
+    if not hi > lo:
+        raise ValueError(f"omega_max ({omega_max!r}) must exceed omega_min ({omega_min!r})")
+    if int(n_scan) < 5:
+        raise ValueError(f"n_scan must be at least 5, got {n_scan!r}")
+    g = _check_positive("g", g)
+    prob = _Problem(section, irregular_removal=irregular_removal, gap_damping=float(gap_damping), formulation=formulation)
+    classes = ["even", "odd"] if section.mirror else ["none"]
+    grid = np.linspace(lo, hi, int(n_scan))
+    dw = grid[1] - grid[0]
+    found: list[Resonance] = []
+    for ci, name in enumerate(classes):
+        tr = _EigenTracker(prob, g, ci)
+        lams = [tr.eig(w) for w in grid]
+        mins = np.array([np.min(np.abs(l)) for l in lams])
+        scale = np.median([np.median(np.abs(l)) for l in lams])
+        cand = [k for k in range(len(grid)) if (k == 0 or mins[k] <= mins[k - 1]) and (k == len(grid) - 1 or mins[k] < mins[k + 1])]
+        poles = []
+        for k in cand:
+            lam0 = lams[k][np.argmin(np.abs(lams[k]))]
+            try:
+                wp = _refine(tr, grid[k], lam0, 0.5 * dw)
+            except (np.linalg.LinAlgError, ValueError, FloatingPointError):
+                continue
+            if not (lo - dw <= wp.real <= hi + dw) or not np.isfinite(wp):
+                continue
+            # The pole of the response the solver actually computes (with the
+            # interior-waterplane rows), which the eigenvalue root only brackets.
+            try:
+                wp = _refine_response(prob, g, ci, wp)
+            except (np.linalg.LinAlgError, ValueError, FloatingPointError):
+                continue
+            if any(abs(wp - p) < max(1e-7 * abs(wp), 2 * abs(p.imag)) for p in poles):
+                continue  # two scan minima led to the same pole
+            poles.append(wp)
+            if wp.imag >= 0:
+                # The square system is regular at irregular frequencies, so a
+                # real root is a trapped mode beyond what the grid resolves.
+                q = math.inf
+            else:
+                q = wp.real / (-2.0 * wp.imag)
+            if q < q_min or wp.real < lo or wp.real > hi:
+                continue
+            found.append(Resonance(omega=float(wp.real), q_factor=float(q), pole=complex(wp), symmetry=name,
+                                   wavelength=float(2 * np.pi * g / wp.real**2)))
+        LOG.debug("class %s: %d scan points, %d eigen solves, scale %.3g", name, len(grid), tr.calls, scale)
+    found.sort(key=lambda r: r.omega)
+    return found

@@ -1,0 +1,563 @@
+"""Section geometry: validated body contours and their panelling.
+
+A :class:`Section` is one ship cross-section in the (y, z) plane: one or more
+bodies, each given by the ordered vertices of its wetted contour, optionally
+mirrored in y = 0 (a twin hull).  The vertices define the geometry; the panels
+on which the source strengths live are laid out here, graded toward the
+waterline and toward corners, where the flow is singular.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+LOG = logging.getLogger(__name__)
+
+# Tolerances, relative to the section's overall size (one named place).
+TOL_WATERLINE = 1e-9  # an end vertex within this of z = 0 lies on the waterline
+TOL_DUPLICATE = 1e-12  # consecutive vertices closer than this are merged
+CORNER_ANGLE_DEG = 25.0  # turning angle above which a vertex is a corner
+DEFAULT_PANELS_PER_BODY = 100
+DEFAULT_GRADING = 0.5
+
+
+@dataclass(frozen=True)
+class Body:
+    """One body of a section, with its contour oriented counter-clockwise.
+
+    Attributes
+    ----------
+    vertices : (n, 2) float, m
+        Contour vertices (y, z), ordered so that the body lies to the LEFT
+        (counter-clockwise).  For a surface-piercing body the first and last
+        vertices are on z = 0 (an open polyline); for a submerged one the
+        polygon is closed implicitly (last vertex joins the first).
+    surface_piercing : bool
+    corners : (m,) int
+        Indices of vertices that are panel break points (ends and corners).
+    """
+
+    vertices: np.ndarray
+    surface_piercing: bool
+    corners: np.ndarray
+
+    @property
+    def waterline_ends(self) -> tuple[float, float]:
+        """(y_min, y_max) of the body's waterline crossing, m (surface-piercing only)."""
+        y0, y1 = self.vertices[0, 0], self.vertices[-1, 0]
+        return (min(y0, y1), max(y0, y1))
+
+
+@dataclass(frozen=True)
+class PanelSet:
+    """Straight constant-strength panels.
+
+    Attributes
+    ----------
+    start, end : (n, 2) float, m
+        Panel end points (y, z).
+    body : (n,) int
+        Index of the body each panel belongs to (-1 for free-surface lids).
+    """
+
+    start: np.ndarray
+    end: np.ndarray
+    body: np.ndarray
+    colloc: np.ndarray | None = None
+    curvature: np.ndarray | None = None
+
+    def __post_init__(self):
+        # Collocation points on the true contour and the panels' curvature:
+        # a flat panel unless the contour says otherwise.
+        if self.colloc is None:
+            object.__setattr__(self, "colloc", 0.5 * (self.start + self.end))
+        if self.curvature is None:
+            object.__setattr__(self, "curvature", np.zeros(self.start.shape[0]))
+
+    @property
+    def n(self) -> int:
+        return self.start.shape[0]
+
+    @property
+    def midpoints(self) -> np.ndarray:
+        """(n, 2) float, m: the collocation points, on the given contour at the
+        middle (in arc length) of each panel; the chord midpoint for flat ones."""
+        return self.colloc
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """(n,) float, m."""
+        return np.hypot(*(self.end - self.start).T)
+
+    @property
+    def tangents(self) -> np.ndarray:
+        """(n, 2) float, unit vectors from start to end."""
+        d = self.end - self.start
+        return d / np.hypot(*d.T)[:, None]
+
+    @property
+    def normals(self) -> np.ndarray:
+        """(n, 2) float: left-hand unit normals, into the body for CCW contours."""
+        t = self.tangents
+        return np.column_stack([-t[:, 1], t[:, 0]])
+
+    def mirrored(self) -> "PanelSet":
+        """The mirror image in y = 0, with start and end swapped so the normals
+        still point into the (mirrored) body."""
+        flip = np.array([-1.0, 1.0])
+        return PanelSet(
+            start=self.end * flip,
+            end=self.start * flip,
+            body=self.body.copy(),
+            colloc=self.colloc * flip,
+            curvature=self.curvature.copy(),
+        )
+
+    @staticmethod
+    def concat(sets) -> "PanelSet":
+        sets = [s for s in sets if s.n]
+        if not sets:
+            empty = np.zeros((0, 2))
+            return PanelSet(empty, empty.copy(), np.zeros(0, dtype=int))
+        return PanelSet(
+            np.concatenate([s.start for s in sets]),
+            np.concatenate([s.end for s in sets]),
+            np.concatenate([s.body for s in sets]),
+            np.concatenate([s.colloc for s in sets]),
+            np.concatenate([s.curvature for s in sets]),
+        )
+
+
+def _as_contour(points, index: int) -> np.ndarray:
+    where = f"contour {index}"
+    try:
+        arr = np.asarray(points, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{where}: cannot be read as an (n, 2) float array of (y, z): {exc}") from None
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"{where}: expected an (n, 2) array of (y, z) vertices, got shape {arr.shape}")
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        i = int(np.argwhere(bad)[0, 0])
+        raise ValueError(f"{where}: vertex {i} is not finite: (y, z) = ({float(arr[i, 0])!r}, {float(arr[i, 1])!r})")
+    if arr.shape[0] < 3:
+        raise ValueError(f"{where}: needs at least 3 vertices, got {arr.shape[0]}")
+    return arr
+
+
+def _segments_intersect(p1, p2, q1, q2, tol):
+    """Proper intersection test of segment arrays (broadcast), excluding touching ends."""
+
+    def cross(a, b):
+        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+    r = p2 - p1
+    s = q2 - q1
+    denom = cross(r, s)
+    qp = q1 - p1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(qp, s) / denom
+        u = cross(qp, r) / denom
+    ok = np.abs(denom) > tol**2
+    return ok & (t > tol) & (t < 1 - tol) & (u > tol) & (u < 1 - tol)
+
+
+def _check_simple(polys, closed_flags, scale):
+    """Raise if any contour segment properly crosses another (self or other body)."""
+    segs, owner = [], []
+    for k, (v, closed) in enumerate(zip(polys, closed_flags)):
+        a = v
+        b = np.roll(v, -1, axis=0) if closed else v[1:]
+        a = a if closed else v[:-1]
+        segs.append(np.stack([a, b], axis=1))
+        owner.append(np.full(len(a), k))
+    seg = np.concatenate(segs)
+    own = np.concatenate(owner)
+    p1, p2 = seg[:, None, 0], seg[:, None, 1]
+    q1, q2 = seg[None, :, 0], seg[None, :, 1]
+    hit = _segments_intersect(p1, p2, q1, q2, 1e-9)
+    hit = np.triu(hit, 1)
+    if hit.any():
+        i, j = np.argwhere(hit)[0]
+        pt = seg[i, 0]
+        what = "self-intersecting contour" if own[i] == own[j] else "contours intersect each other"
+        raise ValueError(
+            f"{what}: segment {i} of contour {own[i]} from ({seg[i,0,0]:.6g}, {seg[i,0,1]:.6g}) "
+            f"crosses segment {j} of contour {own[j]} near ({pt[0]:.6g}, {pt[1]:.6g})"
+        )
+
+
+def _build_body(arr: np.ndarray, index: int, scale: float, corner_angle: float) -> Body:
+    where = f"contour {index}"
+    tol_wl = TOL_WATERLINE * scale
+    z = arr[:, 1]
+    above = z > tol_wl
+    if above.any():
+        i = int(np.argmax(z))
+        raise ValueError(
+            f"{where}: vertex {i} lies above the waterline z = 0: (y, z) = ({arr[i,0]:.6g}, {arr[i,1]:.6g}); "
+            "give only the wetted contour (z <= 0)"
+        )
+    # Merge coincident consecutive vertices (CAD slices often repeat points).
+    keep = np.ones(len(arr), dtype=bool)
+    keep[1:] = np.hypot(*np.diff(arr, axis=0).T) > TOL_DUPLICATE * scale
+    arr = arr[keep]
+    ends_on_wl = abs(arr[0, 1]) <= tol_wl and abs(arr[-1, 1]) <= tol_wl
+    if ends_on_wl and np.hypot(*(arr[-1] - arr[0])) > TOL_DUPLICATE * scale:
+        piercing = True
+        arr = arr.copy()
+        arr[0, 1] = arr[-1, 1] = 0.0
+        interior_on_wl = np.abs(arr[1:-1, 1]) <= tol_wl
+        if interior_on_wl.any():
+            i = int(np.argmax(interior_on_wl)) + 1
+            raise ValueError(
+                f"{where}: interior vertex {i} touches the waterline at y = {arr[i,0]:.6g}; "
+                "split the contour into one body per waterline crossing pair"
+            )
+    else:
+        if np.hypot(*(arr[-1] - arr[0])) <= TOL_DUPLICATE * scale:
+            arr = arr[:-1]
+        on_wl = np.abs(arr[:, 1]) <= tol_wl
+        if on_wl.any() or abs(arr[0, 1]) <= tol_wl or abs(arr[-1, 1]) <= tol_wl:
+            i = 0 if abs(arr[0, 1]) <= tol_wl else len(arr) - 1
+            other = len(arr) - 1 - i if i in (0, len(arr) - 1) else 0
+            raise ValueError(
+                f"{where}: an open contour must have both ends on z = 0, but its ends are at "
+                f"z = {arr[0,1]:.6g} and z = {arr[-1,1]:.6g} (vertex {other} is off the waterline); "
+                "a closed (submerged) contour must lie entirely below z = 0"
+            )
+        piercing = False
+        if len(arr) < 3:
+            raise ValueError(f"{where}: needs at least 3 distinct vertices, got {len(arr)}")
+
+    # Orientation: counter-clockwise (body on the left).  For an open contour
+    # the polygon is closed along the waterline.
+    y, zz = arr[:, 0], arr[:, 1]
+    area2 = np.sum(y * np.roll(zz, -1) - np.roll(y, -1) * zz)
+    if abs(area2) <= (TOL_DUPLICATE * scale) ** 2:
+        raise ValueError(f"{where}: encloses no area (degenerate contour with {len(arr)} vertices)")
+    if area2 < 0:
+        arr = arr[::-1].copy()
+
+    # Corners: turning angle above the threshold; ends of an open contour always.
+    n = len(arr)
+    if piercing:
+        d_in = arr[1:-1] - arr[:-2]
+        d_out = arr[2:] - arr[1:-1]
+        idx = np.arange(1, n - 1)
+    else:
+        d_in = arr - np.roll(arr, 1, axis=0)
+        d_out = np.roll(arr, -1, axis=0) - arr
+        idx = np.arange(n)
+    ang = np.abs(np.arctan2(d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0], np.sum(d_in * d_out, axis=1)))
+    corners = idx[ang > math.radians(corner_angle)]
+    if piercing:
+        corners = np.concatenate([[0], corners, [n - 1]])
+    return Body(vertices=arr, surface_piercing=piercing, corners=corners.astype(int))
+
+
+def _graded_params(n: int, grade_start: bool, grade_end: bool, grading: float) -> np.ndarray:
+    """n + 1 parameters in [0, 1], clustered toward the graded ends.
+
+    A power law f = (2t)^p / 2 near each graded end, p = 1 + grading, so the
+    end panel shrinks like 1/n^p as the panelling is refined.  The source
+    density is singular at corners (for the fluid outside at convex corners,
+    for the fictitious interior flow at re-entrant ones such as the
+    strut/hull junction), and only such algebraic grading restores the
+    convergence rate of constant-strength panels there.
+    """
+    t = np.linspace(0.0, 1.0, n + 1)
+    p = 1.0 + grading
+    if grade_start and grade_end:
+        return np.where(t <= 0.5, 0.5 * (2 * t) ** p, 1.0 - 0.5 * (2 * (1 - t)) ** p)
+    if grade_start:
+        return t**p
+    if grade_end:
+        return 1.0 - (1.0 - t) ** p
+    return t
+
+
+def _panel_body(body: Body, n_target: int, grading: float, body_index: int) -> PanelSet:
+    v = body.vertices
+    closed = not body.surface_piercing
+    pts = np.vstack([v, v[:1]]) if closed else v
+    seglen = np.hypot(*np.diff(pts, axis=0).T)
+    s_vert = np.concatenate([[0.0], np.cumsum(seglen)])
+    total = s_vert[-1]
+    corners = list(body.corners)
+    if closed:
+        if not corners:
+            corners = [0]
+        breaks = corners + [corners[0] + len(v)]
+    else:
+        breaks = corners
+    # Arc-length positions of the break points (closed: unrolled past the end).
+    def s_of(i):
+        return s_vert[i] if i <= len(v) else total + s_vert[i - len(v)]
+
+    edges = [(s_of(breaks[k]), s_of(breaks[k + 1])) for k in range(len(breaks) - 1)]
+    lengths = np.array([b - a for a, b in edges])
+    graded = len(body.corners) > 0
+    # Share the panels by edge length, with at least three per edge.
+    raw = lengths / lengths.sum() * n_target
+    counts = np.maximum(3, np.round(raw).astype(int))
+    s_nodes = []
+    for (a, b), m in zip(edges, counts):
+        t = _graded_params(int(m), graded, graded, grading)
+        s_nodes.append(a + (b - a) * t[:-1])
+    s_nodes.append([edges[-1][1]])
+    s_all = np.concatenate(s_nodes)
+    s_mod = np.mod(s_all, total) if closed else s_all
+    if closed:
+        s_mod[-1] = s_mod[0]  # close exactly
+    y = np.interp(s_mod, s_vert, pts[:, 0])
+    z = np.interp(s_mod, s_vert, pts[:, 1])
+    nodes = np.column_stack([y, z])
+    if body.surface_piercing:
+        nodes[0, 1] = nodes[-1, 1] = 0.0
+    # Collocation points on the given contour, at the middle (in arc length) of
+    # each panel, and the curvature of the arc through the panel's ends and that
+    # point (kappa = 8 sagitta / chord^2, > 0 where the contour bulges into the
+    # fluid).  The Rankine kernel is integrated over these arcs near the field
+    # point: flat panels alone make the source strengths only first-order
+    # accurate, because they miss the -kappa L / 2 self-influence of a curved
+    # boundary element.
+    s_mid = 0.5 * (s_all[:-1] + s_all[1:])
+    s_mid = np.mod(s_mid, total) if closed else s_mid
+    colloc = np.column_stack([np.interp(s_mid, s_vert, pts[:, 0]), np.interp(s_mid, s_vert, pts[:, 1])])
+    ps = PanelSet(start=nodes[:-1], end=nodes[1:], body=np.full(len(nodes) - 1, body_index))
+    chord_mid = 0.5 * (ps.start + ps.end)
+    sag = -np.sum((colloc - chord_mid) * ps.normals, axis=1)
+    kappa = 8.0 * sag / ps.lengths**2
+    # Put the collocation point exactly on the perpendicular bisector of the
+    # chord (the arc's apex), so the arc geometry and the point agree.
+    colloc = chord_mid - sag[:, None] * ps.normals
+    return PanelSet(start=ps.start, end=ps.end, body=ps.body, colloc=colloc, curvature=kappa)
+
+
+def _lid_panels(y0: float, y1: float, n: int, kind_index: int, cluster_start=True, cluster_end=True) -> PanelSet:
+    """Panels on z = 0 from y0 to y1 (lids carry body index ``kind_index``)."""
+    t = _graded_params(n, cluster_start, cluster_end, 0.5)
+    y = y0 + (y1 - y0) * t
+    nodes = np.column_stack([y, np.zeros_like(y)])
+    return PanelSet(start=nodes[:-1], end=nodes[1:], body=np.full(n, kind_index))
+
+
+class Section:
+    """A ship cross-section of one or more bodies, optionally mirrored in y = 0.
+
+    Parameters
+    ----------
+    points : (n, 2) array_like or sequence of them, m
+        Each body's wetted contour as ordered (y, z) vertices: an open polyline
+        whose two ends lie on z = 0 (surface-piercing) or a closed polygon
+        entirely below z = 0 (fully submerged; do not repeat the first vertex).
+        Either orientation is accepted.
+    mirror : bool, default False
+        The section is these bodies plus their mirror image in y = 0 (a twin
+        hull).  The bodies must then lie entirely in y > 0.
+    n_panels : int, optional
+        Target number of panels per body (default 100), shared among the edges
+        between corners by length.
+    panel_size : float, optional, m
+        Target mean panel size instead of a count (overrides ``n_panels``).
+    grading : float in [0, 2], default 0.5
+        Panel refinement toward the waterline and the corners: panel sizes
+        follow a power law of exponent 1 + grading away from each corner
+        (0: uniform panels).
+    corner_angle : float, default 25 degrees
+        A vertex whose contour turns by more than this is a corner.
+    lid_panels : int, optional
+        Panels on each interior waterplane lid used to remove irregular
+        frequencies (default: in proportion to the waterline breadth, at least 6).
+
+    Raises
+    ------
+    ValueError
+        On any invalid geometry, naming the contour, the problem and the value.
+    """
+
+    def __init__(
+        self,
+        points,
+        *,
+        mirror: bool = False,
+        n_panels: int | None = None,
+        panel_size: float | None = None,
+        grading: float = DEFAULT_GRADING,
+        corner_angle: float = CORNER_ANGLE_DEG,
+        lid_panels: int | None = None,
+    ):
+        contours = self._split_contours(points)
+        arrays = [_as_contour(c, k) for k, c in enumerate(contours)]
+        allpts = np.concatenate(arrays)
+        scale = float(np.max(np.ptp(allpts, axis=0)))
+        scale = max(scale, float(np.max(np.abs(allpts))), 1e-300)
+        self.scale = scale
+        if not (0.0 <= grading <= 2.0):
+            raise ValueError(f"grading must be in [0, 2], got {grading!r}")
+        if n_panels is not None and (int(n_panels) != n_panels or n_panels < 6):
+            raise ValueError(f"n_panels must be an integer >= 6, got {n_panels!r}")
+        if panel_size is not None and not (np.isfinite(panel_size) and panel_size > 0):
+            raise ValueError(f"panel_size must be a positive length in m, got {panel_size!r}")
+        self.bodies = tuple(_build_body(a, k, scale, corner_angle) for k, a in enumerate(arrays))
+        self.mirror = bool(mirror)
+        if self.mirror:
+            for k, b in enumerate(self.bodies):
+                ymin = float(b.vertices[:, 0].min())
+                if ymin <= TOL_WATERLINE * scale:
+                    raise ValueError(
+                        f"contour {k}: with mirror=True every body must lie entirely in y > 0, "
+                        f"but its minimum y is {ymin:.6g} m (it touches or crosses the mirror plane y = 0)"
+                    )
+        _check_simple([b.vertices for b in self.bodies], [not b.surface_piercing for b in self.bodies], scale)
+        self._check_overlap_waterlines()
+        self.grading = grading
+        self.n_panels = n_panels
+        self.panel_size = panel_size
+        self.lid_panels = lid_panels
+        self.panels = self._make_panels()
+        self.interior_lids = self._make_interior_lids()
+
+    @staticmethod
+    def _split_contours(points):
+        if isinstance(points, np.ndarray):
+            return [points] if points.ndim == 2 else list(points)
+        seq = list(points)
+        if not seq:
+            raise ValueError("points: no contour given")
+        first = np.asarray(seq[0], dtype=object)
+        # A single contour given as a list of (y, z) pairs.
+        if first.ndim == 1 and len(first) == 2 and np.isscalar(first[0]):
+            return [seq]
+        return seq
+
+    def _check_overlap_waterlines(self):
+        spans = [b.waterline_ends for b in self.bodies if b.surface_piercing]
+        if self.mirror:
+            spans += [(-b, -a) for a, b in spans]
+        spans.sort()
+        for (a0, b0), (a1, b1) in zip(spans, spans[1:]):
+            if a1 < b0:
+                raise ValueError(f"bodies overlap on the waterline: y in [{a0:.6g}, {b0:.6g}] and [{a1:.6g}, {b1:.6g}]")
+
+    # -- panelling -----------------------------------------------------------
+    def _n_for(self, body: Body) -> int:
+        if self.panel_size is not None:
+            v = body.vertices
+            pts = v if body.surface_piercing else np.vstack([v, v[:1]])
+            perim = float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
+            return max(8, int(math.ceil(perim / self.panel_size)))
+        return int(self.n_panels or DEFAULT_PANELS_PER_BODY)
+
+    def _make_panels(self) -> PanelSet:
+        sets = [_panel_body(b, self._n_for(b), self.grading, k) for k, b in enumerate(self.bodies)]
+        return PanelSet.concat(sets)
+
+    def _mean_panel_size(self) -> float:
+        return float(np.mean(self.panels.lengths))
+
+    def _make_interior_lids(self) -> PanelSet:
+        lids = []
+        h = self._mean_panel_size()
+        for k, b in enumerate(self.bodies):
+            if not b.surface_piercing:
+                continue
+            y0, y1 = b.waterline_ends
+            # Few lid panels suffice: the lid unknowns vanish for the exact
+            # solution and only have to exclude the interior eigenfunctions;
+            # more of them add discretization noise (checked against the
+            # half-immersed circle's multipole solution).
+            n = self.lid_panels or max(6, int(round((y1 - y0) / (6 * h))))
+            lids.append(_lid_panels(y0, y1, n, -1, cluster_start=False, cluster_end=False))
+        return PanelSet.concat(lids)
+
+    def gap_lids(self, n_per_metre: float | None = None) -> PanelSet:
+        """Panels on the free surface between adjacent surface-piercing bodies.
+
+        For a mirrored section only the half at y >= 0 of a gap that spans the
+        mirror plane is returned (its image supplies the rest).
+
+        Parameters
+        ----------
+        n_per_metre : float, optional
+            Panel density, 1/m (default: the body panels' mean size).
+        """
+        spans = [b.waterline_ends for b in self.bodies if b.surface_piercing]
+        if self.mirror:
+            spans += [(-b, -a) for a, b in spans]
+        spans.sort()
+        h = 1.0 / n_per_metre if n_per_metre else self._mean_panel_size()
+        sets = []
+        for (a0, b0), (a1, b1) in zip(spans, spans[1:]):
+            g0, g1 = b0, a1
+            if self.mirror:
+                if g1 <= 0.0:
+                    continue
+                if g0 < 0.0:
+                    g0 = 0.0
+                    n = max(6, int(math.ceil((g1 - g0) / h)))
+                    sets.append(_lid_panels(g0, g1, n, -2, cluster_start=False))
+                    continue
+            n = max(6, int(math.ceil((g1 - g0) / h)))
+            sets.append(_lid_panels(g0, g1, n, -2))
+        return PanelSet.concat(sets)
+
+    # -- properties ----------------------------------------------------------
+    @property
+    def surface_piercing(self) -> bool:
+        return any(b.surface_piercing for b in self.bodies)
+
+    def full_panels(self) -> PanelSet:
+        """Panels of the whole section: as given, then (if mirrored) the images."""
+        if not self.mirror:
+            return self.panels
+        return PanelSet.concat([self.panels, self.panels.mirrored()])
+
+    @property
+    def waterline_breadth(self) -> float:
+        """Total waterline breadth of the section (both demihulls when mirrored), m."""
+        w = sum(b.waterline_ends[1] - b.waterline_ends[0] for b in self.bodies if b.surface_piercing)
+        return 2 * w if self.mirror else w
+
+    @property
+    def area(self) -> float:
+        """Total submerged area, m^2 (both demihulls when mirrored)."""
+        a = 0.0
+        for b in self.bodies:
+            y, z = b.vertices.T
+            a += 0.5 * np.sum(y * np.roll(z, -1) - np.roll(y, -1) * z)
+        return 2 * a if self.mirror else a
+
+    @property
+    def centroid(self) -> np.ndarray:
+        """(2,) float, m: centroid (y, z) of the submerged area (whole section)."""
+        a = 0.0
+        my = mz = 0.0
+        for b in self.bodies:
+            y, z = b.vertices.T
+            y1, z1 = np.roll(y, -1), np.roll(z, -1)
+            cr = y * z1 - y1 * z
+            a += 0.5 * cr.sum()
+            my += np.sum((y + y1) * cr) / 6.0
+            mz += np.sum((z + z1) * cr) / 6.0
+        cy = 0.0 if self.mirror else my / a
+        return np.array([cy, mz / a])
+
+    @property
+    def waterline_inertia(self) -> float:
+        """Second moment of the waterline about y = 0, int y^2 dy, m^3 (whole section)."""
+        i = 0.0
+        for b in self.bodies:
+            if b.surface_piercing:
+                y0, y1 = b.waterline_ends
+                i += (y1**3 - y0**3) / 3.0
+        return 2 * i if self.mirror else i
+
+    def __repr__(self):
+        kinds = ["piercing" if b.surface_piercing else "submerged" for b in self.bodies]
+        return f"Section({len(self.bodies)} bodies {kinds}, mirror={self.mirror}, panels={self.panels.n})"

@@ -1,0 +1,585 @@
+"""Frank close-fit source method for one section at zero speed in beam waves.
+
+The potentials (theory.md section 2, e^{-i w t}):
+
+* incident   phi_I = -i (g / w) exp(K z + i K y)   (unit wave amplitude)
+* diffraction phi_D with d phi_D/dn = -d phi_I/dn on the body
+* radiation  phi_k, k = sway, heave, roll, with d phi_k/dn = -i w n_k
+
+are sums of constant-strength source panels with the free-surface Green
+function of :mod:`.green`, or (default) found from Green's identity with the
+same Green function and panels.  Mirrored (twin) sections are solved on one
+demihull as an even and an odd problem.  Irregular frequencies of
+surface-piercing bodies are removed with the interior waterplane, and an
+optional dissipative lid on the free surface between hulls imposes
+phi_z = K (1 + i eps) phi on the total potential there.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .influence import WaveInfluence, rankine
+from .section import PanelSet, Section
+
+LOG = logging.getLogger(__name__)
+
+POTENTIALS = ("incident", "diffraction", "sway", "heave", "roll")
+MODES = ("sway", "heave", "roll")
+
+
+class PanelResolutionWarning(UserWarning):
+    """Panels are coarse for the shortest wavelength asked for."""
+
+
+@dataclass(frozen=True)
+class Panels:
+    """The panels of the whole section (both demihulls when mirrored).
+
+    Attributes
+    ----------
+    start, end : (n_panels, 2) float, m
+    midpoints : (n_panels, 2) float, m
+        Collocation points (y, z), where the pressures are given.
+    normals : (n_panels, 2) float
+        Unit normals (n2, n3) pointing INTO the body.
+    lengths : (n_panels,) float, m
+    body : (n_panels,) int
+        Index of the body (contour) each panel belongs to; the mirror image of
+        body k keeps index k.
+    positive_side : (n_panels,) bool
+        Panels of the body or bodies at y > 0 (for a mirrored section: the
+        given demihull; otherwise bodies lying entirely in y > 0).
+    """
+
+    start: np.ndarray
+    end: np.ndarray
+    midpoints: np.ndarray
+    normals: np.ndarray
+    lengths: np.ndarray
+    body: np.ndarray
+    positive_side: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.lengths.size
+
+    def generalized_normals(self) -> np.ndarray:
+        """(n_panels, 3) float: (n2, n3, n4 = y n3 - z n2) about the origin."""
+        y, z = self.midpoints.T
+        n2, n3 = self.normals.T
+        return np.column_stack([n2, n3, y * n3 - z * n2])
+
+
+@dataclass(frozen=True)
+class SectionSolution:
+    """Hydrodynamic solution of one section, per unit length and unit wave amplitude.
+
+    Modes are ordered (sway, heave, roll) about the origin (centreplane, calm
+    waterline); potentials ordered as :data:`POTENTIALS`.
+
+    Attributes
+    ----------
+    omega : (n_omega,) float, rad/s
+    wavenumber : (n_omega,) float, 1/m   (K = w^2 / g)
+    added_mass : (n_omega, 3, 3) float
+        kg/m, kg m/m (sway-roll), kg m^2/m (roll-roll).
+    damping : (n_omega, 3, 3) float
+        Same units divided by s.
+    excitation : (n_omega, 3) complex, N/m and N m/m per m of wave amplitude
+        Froude-Krylov plus diffraction, from the diffraction potential.
+    excitation_haskind : (n_omega, 3) complex
+        The same from the radiation potentials (Haskind relation).
+    froude_krylov : (n_omega, 3) complex
+    pressure : (n_omega, 5, n_panels) complex, Pa
+        i w rho phi at the panel midpoints, per unit wave amplitude for the
+        incident and diffraction potentials and per unit motion amplitude
+        (m, m, rad) for sway, heave and roll.  The hydrostatic term
+        -rho g (xi3 + y xi4) is NOT included (theory.md section 2).
+    radiated_amplitude : (n_omega, 3, 2) complex, m per unit motion
+        Far-field wave elevation amplitude of each radiation potential toward
+        y -> +inf (index 0) and y -> -inf (index 1):  eta ~ a exp(+-i K y).
+    diffraction_amplitude : (n_omega, 2) complex
+        The same for the diffraction potential (per unit wave amplitude).
+    panels : Panels
+    rho, g : float
+    options : dict
+        Solver options used (irregular-frequency removal, gap damping, ...).
+    """
+
+    omega: np.ndarray
+    wavenumber: np.ndarray
+    added_mass: np.ndarray
+    damping: np.ndarray
+    excitation: np.ndarray
+    excitation_haskind: np.ndarray
+    froude_krylov: np.ndarray
+    pressure: np.ndarray
+    radiated_amplitude: np.ndarray
+    diffraction_amplitude: np.ndarray
+    panels: Panels
+    rho: float
+    g: float
+    options: dict = field(default_factory=dict)
+
+    @property
+    def potential(self) -> np.ndarray:
+        """(n_omega, 5, n_panels) complex: phi = p / (i w rho), m^2/s per unit amplitude."""
+        return self.pressure / (1j * self.omega[:, None, None] * self.rho)
+
+    @property
+    def damping_far_field(self) -> np.ndarray:
+        """(n_omega, 3, 3) float: damping from the radiated wave energy flux.
+
+        B_jk = rho g^2 / (2 w^3) Re sum_{+,-} a_j conj(a_k); equals
+        :attr:`damping` when no energy is dissipated (energy conservation).
+        """
+        a = self.radiated_amplitude
+        s = np.einsum("wjs,wks->wjk", a, np.conj(a)).real
+        return self.rho * self.g**2 / (2 * self.omega[:, None, None] ** 3) * s
+
+    def force(self, which: int | str, mask: np.ndarray | None = None) -> np.ndarray:
+        """Force of one potential's pressure on a set of panels.
+
+        Parameters
+        ----------
+        which : int or str
+            Potential index or name (see :data:`POTENTIALS`).
+        mask : (n_panels,) bool, optional
+            Panels to integrate over (default all), e.g. ``panels.positive_side``
+            for the demihull at y > 0.
+
+        Returns
+        -------
+        (n_omega, 3) complex
+            Integral of p (n2, n3, n4) dl: N/m, N/m, N m/m.
+        """
+        k = POTENTIALS.index(which) if isinstance(which, str) else int(which)
+        gn = self.panels.generalized_normals() * self.panels.lengths[:, None]
+        if mask is not None:
+            gn = gn * np.asarray(mask, dtype=float)[:, None]
+        return self.pressure[:, k, :] @ gn
+
+
+def _check_omega(omega) -> np.ndarray:
+    try:
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"omega must be a real number or array of them in rad/s, got {omega!r}") from None
+    if w.ndim != 1 or w.size == 0:
+        raise ValueError(f"omega must be a non-empty 1-D array in rad/s, got shape {w.shape}")
+    bad = ~np.isfinite(w) | (w <= 0)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise ValueError(f"omega must be finite and > 0 rad/s; omega[{i}] = {float(w[i])!r}")
+    return w
+
+
+def _check_positive(name, value):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+    return v
+
+
+def _panel_exp_integral(ps: PanelSet, K: float, sign: float) -> np.ndarray:
+    """(n,) complex: integral over each panel of exp(K eta - i sign K xi) ds."""
+    a = K * ps.start[:, 1] - 1j * sign * K * ps.start[:, 0]
+    b = K * ps.end[:, 1] - 1j * sign * K * ps.end[:, 0]
+    L = ps.lengths
+    slope = (b - a) / L
+    ea = np.exp(a)
+    small = np.abs(b - a) < 1e-8
+    with np.errstate(divide="ignore", invalid="ignore"):
+        val = ea * np.expm1(b - a) / slope
+    return np.where(small, L * ea * (1 + 0.5 * (b - a)), val)
+
+
+class _Problem:
+    """Frequency-independent set-up of the linear systems of one section.
+
+    Two formulations share the panels, the Green function and the symmetry:
+
+    ``"potential"`` (default): Green's second identity with the unknown
+        potential on the body, pi phi - int phi dG/dn_q = -int G dphi/dn.  It
+        involves only the exterior flow, so it converges at second order even
+        at the re-entrant strut/hull junctions.  Irregular frequencies are
+        removed by extinction conditions (the representation vanishes inside
+        the body) at points of the interior waterplane, solved in the least
+        squares sense with the body equations.
+    ``"source"``: Frank's close-fit source distribution (the report's
+        method), phi = int Q G.  Its source strengths also carry the
+        fictitious interior flow, whose singularities at re-entrant
+        junctions make it converge only at first order there.  Irregular
+        frequencies are removed by an interior lid with sources of its own
+        on which phi_z = 0.
+    """
+
+    def __init__(self, section: Section, *, irregular_removal: bool, gap_damping: float, formulation: str):
+        self.section = section
+        self.mirror = section.mirror
+        self.formulation = formulation
+        body = section.panels
+        lids = section.interior_lids if (irregular_removal and section.surface_piercing) else PanelSet.concat([])
+        gaps = section.gap_lids() if gap_damping > 0 else PanelSet.concat([])
+        self.nb, self.nl, self.ng = body.n, lids.n, gaps.n
+        self.body = body
+        self.gap_damping = float(gap_damping)
+        self.normals = body.normals
+        nb = self.nb
+        if formulation == "source":
+            # Unknowns: source strengths on body, lid and gap panels.
+            self.src = PanelSet.concat([body, lids, gaps])
+            field = self.src.midpoints.copy()
+            field[nb:, 1] = 0.0
+            self.rank = rankine(field[:nb], self.normals, body, self_diag=True)
+            self.wave = [WaveInfluence(field, self.src, field_normals=self.normals)]
+            if self.mirror:
+                self.msrc = self.src.mirrored()
+                self.mrank = rankine(field[:nb], self.normals, body.mirrored(), self_diag=False)
+                self.wave.append(WaveInfluence(field, self.msrc, field_normals=self.normals))
+            self.gap_rows = slice(nb + self.nl, nb + self.nl + self.ng)
+        elif formulation == "potential":
+            # Unknowns: potential on body and gap panels, and an auxiliary
+            # source layer on the interior waterplane (zero for the exact
+            # solution) whose extinction rows make the system regular at the
+            # irregular frequencies while keeping it square.
+            self.src = PanelSet.concat([body, gaps, lids])
+            field = self.src.midpoints.copy()
+            field[nb:, 1] = 0.0
+            self.rank = rankine(field[:nb], None, body, self_diag=True, double_layer=True)
+            self.wave = [WaveInfluence(field, self.src, n_double=nb)]
+            if self.mirror:
+                self.msrc = self.src.mirrored()
+                self.mrank = rankine(field[:nb], None, body.mirrored(), self_diag=False, double_layer=True)
+                self.wave.append(WaveInfluence(field, self.msrc, n_double=nb))
+            self.gap_rows = slice(nb, nb + self.ng)
+        else:
+            raise ValueError(f"formulation must be 'potential' or 'source', got {formulation!r}")
+        self.field = field
+
+    def influence(self, K: float):
+        """Influence matrices for each symmetry class at wavenumber K.
+
+        Returns a list with one entry (unmirrored) or two (even, odd) of
+        (S, D_or_K): S (m, n) complex single layer at every field point, and
+        the adjoint D (nb, n) for the source formulation or the double layer
+        K (m, nb) for the potential formulation.
+        """
+        nb = self.nb
+        out = []
+        for w_inf, rank in zip(self.wave, [self.rank] + ([self.mrank] if self.mirror else [])):
+            S, D, Kd = w_inf.evaluate(K)
+            S[:nb, :nb] += rank[0]
+            if self.formulation == "source":
+                D[:, :nb] += rank[1]
+                out.append((S, D))
+            else:
+                Kd[:nb, :nb] += rank[2]
+                out.append((S, Kd))
+        if not self.mirror:
+            return out
+        (Sd, Xd), (Sm, Xm) = out
+        return [(Sd + Sm, Xd + Xm), (Sd - Sm, Xd - Xm)]
+
+    def assemble(self, mats, K: float) -> np.ndarray:
+        """Square system matrix of one symmetry class at wavenumber K."""
+        S, X = mats
+        nb, nl, ng = self.nb, self.nl, self.ng
+        eps_k = 1j * self.gap_damping * K
+        n = nb + nl + ng
+        if self.formulation == "source":
+            A = np.empty((n, n), dtype=complex)
+            A[:nb] = X
+            if nl:
+                # Interior lid: phi_z = 0 from below.  A surface source layer
+                # gives phi_z - K phi = -2 pi sigma there, so 2 pi sigma - K phi
+                # = 0.  (phi = 0 would clash with the body's potential at the
+                # waterline corners; the interior problem phi = 0 on the body,
+                # phi_z = 0 on the lid has only the trivial solution.)
+                rows = slice(nb, nb + nl)
+                A[rows] = -K * S[rows]
+                A[rows, rows] += 2 * np.pi * np.eye(nl)
+            if ng:
+                # Gap lid: phi_z = K (1 + i eps) phi on the total potential:
+                # 2 pi sigma + i eps K phi = -i eps K phi_I.
+                rows = self.gap_rows
+                A[rows] = eps_k * S[rows]
+                A[rows, rows] += 2 * np.pi * np.eye(ng)
+            return A
+        # Potential formulation; unknowns [phi_body, phi_gap, sigma_lid].
+        A = np.empty((n, n), dtype=complex)
+        A[:, :nb] = -X
+        A[np.arange(nb), np.arange(nb)] += np.pi
+        g = slice(nb, nb + ng)
+        A[:, g] = eps_k * S[:, g]
+        A[np.arange(nb, nb + ng), np.arange(nb, nb + ng)] += 2 * np.pi
+        A[:, nb + ng :] = -S[:, nb + ng :]
+        return A
+
+    def rhs(self, mats, K: float, v_body, phiI_gap) -> np.ndarray:
+        """Right-hand sides (n, ncol) for body normal velocities v_body
+        (nb, ncol) and incident potentials at the gap points (ng, ncol)."""
+        S, _ = mats
+        nb, nl, ng = self.nb, self.nl, self.ng
+        eps_k = 1j * self.gap_damping * K
+        ncol = v_body.shape[1]
+        if self.formulation == "source":
+            R = np.zeros((nb + nl + ng, ncol), dtype=complex)
+            R[:nb] = v_body
+            if ng:
+                R[self.gap_rows] = -eps_k * phiI_gap
+            return R
+        R = -(S[:, :nb] @ v_body)
+        if ng:
+            R -= eps_k * (S[:, nb : nb + ng] @ phiI_gap)
+        return R
+
+    def solve_class(self, mats, K, sign, v_body, phiI_gap, E, Em):
+        """Solve one symmetry class for several right-hand sides.
+
+        Parameters
+        ----------
+        mats : (S, D_or_K) of :meth:`influence`
+        K : float, 1/m
+        sign : +1 (even or unmirrored) or -1 (odd); mirror images carry sign.
+        v_body : (nb, ncol) complex
+            Normal velocity d phi/dn on the (half) body panels.
+        phiI_gap : (ng, ncol) complex
+            Incident potential at the gap points for the damping-lid terms
+            (zero columns for radiation problems).
+        E, Em : (2, n_src) complex
+            Far-field panel integrals exp(K eta -+ i K xi) of the source
+            panels and of their mirror images (Em None when unmirrored).
+
+        Returns
+        -------
+        phi_body : (nb, ncol) complex, potential at the body collocation points
+        C : (2, ncol) complex, far-field amplitudes phi ~ C exp(K z +- i K y)
+        """
+        S, _ = mats
+        x = np.linalg.solve(self.assemble(mats, K), self.rhs(mats, K, v_body, phiI_gap))
+        if self.formulation == "source":
+            phi = S[: self.nb] @ x
+            C = -2j * np.pi * (E @ x)
+            if Em is not None:
+                C = C + sign * (-2j * np.pi) * (Em @ x)
+            return phi, C
+        C = self._far_field(E, x, v_body, phiI_gap, K, self.src)
+        if Em is not None:
+            C = C + sign * self._far_field(Em, x, v_body, phiI_gap, K, self.msrc)
+        return x[: self.nb], C
+
+    def _far_field(self, E, x, v_body, phiI_gap, K, src):
+        """C = (1/2 pi) [int_B (phi dG_far/dn_q - G_far v) + int_i sigma G_far]
+        + gap-lid term, with G_far = -2 pi i exp(K z +- i K y) exp(K eta -+ i K xi)."""
+        nb, ng = self.nb, self.ng
+        nq = src.normals[:nb]
+        out = np.empty((2, x.shape[1]), dtype=complex)
+        for k, sgn in enumerate((1.0, -1.0)):
+            fac = K * (nq[:, 1] - 1j * sgn * nq[:, 0])
+            out[k] = -1j * (E[k, :nb] * fac) @ x[:nb] + 1j * E[k, :nb] @ v_body
+            out[k] -= 1j * E[k, nb + ng :] @ x[nb + ng :]
+            if ng:
+                out[k] -= self.gap_damping * K * (E[k, nb : nb + ng] @ (x[nb : nb + ng] + phiI_gap))
+        return out
+
+
+def solve(
+    section: Section,
+    omega,
+    *,
+    rho: float = 1025.0,
+    g: float = 9.81,
+    irregular_removal: bool = True,
+    gap_damping: float = 0.0,
+    formulation: str = "potential",
+    callback=None,
+) -> SectionSolution:
+    """Solve the radiation and diffraction problems of one section.
+
+    Parameters
+    ----------
+    section : Section
+    omega : float or (n_omega,) array_like, rad/s
+        Wave frequencies, each finite and > 0.
+    rho : float, kg/m^3
+    g : float, m/s^2
+    irregular_removal : bool, default True
+        Remove irregular frequencies of surface-piercing bodies with the
+        interior waterplane (see the formulations below).
+    gap_damping : float, default 0
+        Dimensionless coefficient eps of the dissipative lid on the free
+        surface between surface-piercing hulls, phi_z = K (1 + i eps) phi
+        applied to the total potential.  0 is the undamped potential-flow
+        problem; values of order 0.01-0.1 represent the 3D leakage and viscous
+        damping of gap resonances that 2D theory lacks.
+    formulation : {"potential", "source"}
+        ``"potential"`` (default): Green's identity for the potential on the
+        body.  ``"source"``: Frank's source distribution as in the report.
+        Both use the same panels, Green function and twin-hull symmetry; see
+        :class:`_Problem` for why the default converges faster.
+    callback : callable, optional
+        Called as ``callback(i, n_omega)`` after each frequency (progress bars).
+
+    Returns
+    -------
+    SectionSolution
+    """
+    if not isinstance(section, Section):
+        raise ValueError(f"section must be a swath_fe.hydro.Section, got {type(section).__name__}")
+    w = _check_omega(omega)
+    rho = _check_positive("rho", rho)
+    g = _check_positive("g", g)
+    try:
+        eps = float(gap_damping)
+    except (TypeError, ValueError):
+        raise ValueError(f"gap_damping must be a number >= 0, got {gap_damping!r}") from None
+    if not (math.isfinite(eps) and eps >= 0):
+        raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
+    if formulation not in ("potential", "source"):
+        raise ValueError(f"formulation must be 'potential' or 'source', got {formulation!r}")
+
+    prob = _Problem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation=formulation)
+    body = prob.body
+    nb, ng = prob.nb, prob.ng
+    mirror = prob.mirror
+    full = section.full_panels()
+    nfull = full.n
+    y_h, z_h = body.midpoints.T
+    n2h, n3h = body.normals.T
+    n4h = y_h * n3h - z_h * n2h
+    gap_pts = prob.field[prob.gap_rows] if ng else np.zeros((0, 2))
+
+    K_all = w**2 / g
+    lam_min = 2 * np.pi / K_all.max()
+    if body.lengths.max() > lam_min / 5:
+        warnings.warn(
+            f"largest panel ({body.lengths.max():.3g} m) exceeds a fifth of the shortest wavelength "
+            f"({lam_min:.3g} m); refine the panelling (n_panels or panel_size)",
+            PanelResolutionWarning,
+            stacklevel=2,
+        )
+
+    nw = w.size
+    phi = np.zeros((nw, 5, nfull), dtype=complex)
+    rad_amp = np.zeros((nw, 3, 2), dtype=complex)
+    dif_amp = np.zeros((nw, 2), dtype=complex)
+
+    for iw, (om, K) in enumerate(zip(w, K_all)):
+        mats = prob.influence(K)
+        c = -1j * g / om
+        ekz = np.exp(K * z_h)
+        cosy, siny = np.cos(K * y_h), np.sin(K * y_h)
+        E = np.stack([_panel_exp_integral(prob.src, K, +1.0), _panel_exp_integral(prob.src, K, -1.0)])
+        Em = (
+            np.stack([_panel_exp_integral(prob.msrc, K, +1.0), _panel_exp_integral(prob.msrc, K, -1.0)])
+            if mirror
+            else None
+        )
+        ekg = np.exp(K * gap_pts[:, 1])
+        gI_e = c * ekg * np.cos(K * gap_pts[:, 0])
+        gI_o = c * ekg * 1j * np.sin(K * gap_pts[:, 0])
+        zero_g = np.zeros(ng, dtype=complex)
+        if not mirror:
+            # Columns: sway, heave, roll, diffraction.
+            dI = c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * n2h)
+            V = np.column_stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h, -dI])
+            G = np.column_stack([zero_g, zero_g, zero_g, gI_e + gI_o])
+            ph, C = prob.solve_class(mats[0], K, 1.0, V, G, E, None)
+            phi[iw, 2], phi[iw, 3], phi[iw, 4], phi[iw, 1] = ph.T
+            Cp, Cm = C
+        else:
+            dIe = c * K * ekz * (n3h * cosy - n2h * siny)
+            dIo = c * K * ekz * (1j * n3h * siny + 1j * n2h * cosy)
+            Ve = np.column_stack([-1j * om * n3h, -dIe])
+            Ge = np.column_stack([zero_g, gI_e])
+            Vo = np.column_stack([-1j * om * n2h, -1j * om * n4h, -dIo])
+            Go = np.column_stack([zero_g, zero_g, gI_o])
+            pe, Ce = prob.solve_class(mats[0], K, 1.0, Ve, Ge, E, Em)
+            po, Co = prob.solve_class(mats[1], K, -1.0, Vo, Go, E, Em)
+            # Whole section: half panels, then their mirror images.
+            phi[iw, 3] = np.concatenate([pe[:, 0], pe[:, 0]])
+            phi[iw, 2] = np.concatenate([po[:, 0], -po[:, 0]])
+            phi[iw, 4] = np.concatenate([po[:, 1], -po[:, 1]])
+            phi[iw, 1] = np.concatenate([pe[:, 1] + po[:, 2], pe[:, 1] - po[:, 2]])
+            # Columns in the order sway, heave, roll, diffraction.
+            Cp = np.array([Co[0, 0], Ce[0, 0], Co[0, 1], Ce[0, 1] + Co[0, 2]])
+            Cm = np.array([Co[1, 0], Ce[1, 0], Co[1, 1], Ce[1, 1] + Co[1, 2]])
+
+        amp_p = 1j * om / g * Cp
+        amp_m = 1j * om / g * Cm
+        rad_amp[iw, :, 0] = amp_p[:3]
+        rad_amp[iw, :, 1] = amp_m[:3]
+        dif_amp[iw] = (amp_p[3], amp_m[3])
+        if callback is not None:
+            callback(iw + 1, nw)
+
+    panels = _full_panels(section, full)
+    yF, zF = panels.midpoints.T
+    phi[:, 0, :] = (-1j * g / w)[:, None] * np.exp(K_all[:, None] * zF + 1j * K_all[:, None] * yF)
+    pressure = 1j * (w * rho)[:, None, None] * phi
+
+    gn = panels.generalized_normals() * panels.lengths[:, None]  # (n, 3)
+    # F_i = sum p_k n_i dl = (w^2 A + i w B) for the radiation potentials.
+    Frad = np.einsum("wkp,pi->wik", pressure[:, 2:5, :], gn)
+    added_mass = Frad.real / w[:, None, None] ** 2
+    damping = Frad.imag / w[:, None, None]
+    fk = pressure[:, 0, :] @ gn
+    excitation = fk + pressure[:, 1, :] @ gn
+    # Haskind: F_j = F_FK + rho int phi_j d(phi_I)/dn dl.
+    n2, n3 = panels.normals.T
+    dphiI = phi[:, 0, :] * K_all[:, None] * (n3 + 1j * n2)[None, :]
+    haskind = fk + rho * np.einsum("wjp,wp->wj", phi[:, 2:5, :] * panels.lengths, dphiI)
+
+    return SectionSolution(
+        omega=w,
+        wavenumber=K_all,
+        added_mass=added_mass,
+        damping=damping,
+        excitation=excitation,
+        excitation_haskind=haskind,
+        froude_krylov=fk,
+        pressure=pressure,
+        radiated_amplitude=rad_amp,
+        diffraction_amplitude=dif_amp,
+        panels=panels,
+        rho=rho,
+        g=g,
+        options={
+            "formulation": formulation,
+            "irregular_removal": bool(irregular_removal),
+            "gap_damping": eps,
+            "n_body_panels": nb,
+            "n_lid_panels": prob.nl,
+            "n_gap_panels": ng,
+            "mirror": mirror,
+        },
+    )
+
+
+def _full_panels(section: Section, full: PanelSet) -> Panels:
+    if section.mirror:
+        nh = section.panels.n
+        pos = np.zeros(full.n, dtype=bool)
+        pos[:nh] = True
+    else:
+        ymin = {k: float(b.vertices[:, 0].min()) for k, b in enumerate(section.bodies)}
+        pos = np.array([ymin[int(k)] > 0 for k in full.body], dtype=bool)
+    return Panels(
+        start=full.start,
+        end=full.end,
+        midpoints=full.midpoints,
+        normals=full.normals,
+        lengths=full.lengths,
+        body=full.body,
+        positive_side=pos,
+    )

@@ -1,0 +1,96 @@
+"""Near-trapped gap resonances: the finder against an independent pole fit.
+
+The benchmark twin section (see test_hydro.py) has an odd (antisymmetric)
+standing wave between the struts at lambda / B ~ 1.57 that leaks weakly under
+the hulls, and sharper ones at shorter waves.  The finder's pole is checked
+against a least-squares fit of R / (w - w_p) + a + b (w - w0) to the solver's
+own radiation force on a fine grid: the response of the solver must show the
+pole the finder reports.
+"""
+
+import numpy as np
+import pytest
+from scipy.optimize import least_squares
+
+from swath_fe.hydro import Section, solve
+from swath_fe.hydro.resonance import Resonance, find_resonances
+from swath_fe.hydro.shapes import circle_strut
+
+G = 9.81
+B = 10.0
+
+
+def omega_of(lam_over_b):
+    return np.sqrt(2 * np.pi * G / (np.asarray(lam_over_b, dtype=float) * B))
+
+
+@pytest.fixture(scope="module")
+def twin_resonances():
+    sec = Section(circle_strut(), mirror=True)
+    return sec, find_resonances(sec, omega_of(20.0), omega_of(0.35), n_scan=96)
+
+
+def fit_pole(w, f, w0):
+    scale = np.abs(f).max()
+
+    def res(p):
+        R, wp, a, b = p[0] + 1j * p[1], p[2] + 1j * p[3], p[4] + 1j * p[5], p[6] + 1j * p[7]
+        r = (R / (w - wp) + a + b * (w - w0) - f) / scale
+        return np.concatenate([r.real, r.imag])
+
+    k = np.argmax(np.abs(f))
+    half = (w[-1] - w[0]) / 20
+    sol = least_squares(res, [scale * half, 0, w[k], -half, 0, 0, 0, 0], x_scale="jac")
+    return sol.x[2] + 1j * sol.x[3], np.max(np.abs(sol.fun))
+
+
+def test_finder_reports_the_gap_resonances(twin_resonances):
+    _, res = twin_resonances
+    assert all(isinstance(r, Resonance) for r in res)
+    odd = [r for r in res if r.symmetry == "odd" and 1.4 < r.wavelength / B < 1.8]
+    assert len(odd) == 1
+    r = odd[0]
+    assert 1e3 < r.q_factor < 1e5
+    # Sharper modes at shorter waves (Q up to 1e7 and more).
+    assert max(x.q_factor for x in res) > 1e6
+    assert {x.symmetry for x in res} == {"even", "odd"}
+
+
+def test_finder_pole_matches_a_fit_to_the_response(twin_resonances):
+    sec, res = twin_resonances
+    r = next(x for x in res if x.symmetry == "odd" and 1.4 < x.wavelength / B < 1.8)
+    width = r.half_width
+    w = r.omega + np.linspace(-8, 8, 33) * width
+    s = solve(sec, w)
+    f = s.added_mass[:, 0, 0] * w**2 + 1j * w * s.damping[:, 0, 0]  # sway radiation force
+    wp, resid = fit_pole(w, f, r.omega)
+    assert resid < 1e-4  # a clean simple pole
+    assert abs(wp.real - r.omega) < 0.05 * width
+    assert (-wp.imag) == pytest.approx(width, rel=0.02)
+    # The peak is orders of magnitude above the response off resonance.
+    off = solve(sec, [r.omega * 0.97])
+    assert np.abs(f).max() > 30 * abs(off.added_mass[0, 0, 0] * w[0] ** 2 + 1j * w[0] * off.damping[0, 0, 0])
+
+
+def test_damping_lid_lowers_the_quality_factor(twin_resonances):
+    sec, res = twin_resonances
+    r = next(x for x in res if x.symmetry == "odd" and 1.4 < x.wavelength / B < 1.8)
+    damped = find_resonances(sec, 0.97 * r.omega, 1.03 * r.omega, n_scan=12, gap_damping=0.02, q_min=1.0)
+    assert damped, "the damped resonance is still a pole"
+    assert min(abs(d.omega - r.omega) for d in damped) < 0.01 * r.omega
+    assert max(d.q_factor for d in damped) < 0.2 * r.q_factor
+
+
+def test_single_body_has_no_gap_resonance():
+    from swath_fe.hydro.shapes import half_circle
+
+    sec = Section(half_circle())
+    assert find_resonances(sec, 0.5, 4.0, n_scan=24) == []
+
+
+def test_bad_band_is_rejected():
+    sec = Section(circle_strut(), mirror=True)
+    with pytest.raises(ValueError, match="omega_max"):
+        find_resonances(sec, 2.0, 1.0)
+    with pytest.raises(ValueError, match="omega_min must be finite and > 0"):
+        find_resonances(sec, 0.0, 1.0)
