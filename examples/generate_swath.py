@@ -1,0 +1,661 @@
+#!/usr/bin/env python
+"""Parametric twin-hull generator: the report's SWATH CVA, SWATH 1, SWATH 4 and a catamaran.
+
+Writes ``examples/<ship>.stl`` (binary STL, one closed watertight surface per
+ship) and ``examples/<ship>.toml`` (the run configuration), deterministically:
+rerunning the script rewrites byte-identical files.
+
+    python examples/generate_swath.py            # write the STL and TOML files
+    python examples/generate_swath.py --check    # also compare with Table 4
+
+Source of the targets: DTNSRDC report 77-0061 (Curphey & Lee 1977), Table 4,
+transcribed in ``shared/data/table4.json`` (imperial units, copied into
+``TABLE4`` below; 1 ft = 0.3048 m, 1 long ton = 1016.047 kg, rho = 1025 kg/m^3).
+
+Geometry of a SWATH (all assumptions; Table 4 gives only the integral values)
+---------------------------------------------------------------------------
+* Axes: x forward, y to port, z up.  The STL is in "CAD" placement: x = 0 at
+  the aft end of the hull, keel (lowest point) at z = 0; the configs move it
+  with ``translate = [-L/2, 0, 0]`` and ``draft = T`` so that the origin is at
+  mid-length on the calm waterline.
+* Main hull (one per side, centre at y = +-s/2): elliptic cross sections of
+  beam B_m (Table 4 "maximum beam") and depth D, centred at z_c = -T + D/2, so
+  the keel is at the draft T.  D is not in Table 4; it is solved so that the
+  maximum sectional area of hull + strut below the waterline equals Table 4's
+  "maximum sectional area" (the report's hull was roughly circular; with the
+  printed B_m, T and area a circle does not fit, an ellipse of D < B_m does).
+* Longitudinally the ellipse semi-axes are scaled by r_y(x), r_z(x): parallel
+  middle body; an ellipsoidal nose of length L_n (r_y = r_z = sqrt(1 - s^2));
+  a tapered tail of length L_t with r_z = 1 - (1 - e_z) s^2 and
+  r_y = (1 - s^2)^k (the beam tapers faster than the depth, as on a SWATH
+  hull with a fin-like tail; e_z = 0 gives a pointed tail, e_z > 0 a vertical
+  knife-edge end).  k and e_z are fixed per ship (``SHAPE``); L_n and L_t are
+  solved so that the displacement and the demihull projected side area match
+  Table 4.
+* Strut (one per side): vertical walls, waterplane half-thickness
+  t(s)/2 = b0/2 (e + (1 - e)(1 - s^2)^q) over the strut length L_s = Table 4's
+  waterline length, centred on the hull's mid-length, with blunt ends of
+  thickness e b0 (e = 0.05).  b0 = Table 4 "waterline beam"; q is solved so
+  that the waterplane area matches Table 4, read as the total of both struts
+  (see table4.json notes).  The strut runs from the hull centre plane z_c up
+  to the cross deck.
+* Cross deck: a box over the strut length, spanning both struts plus an
+  overhang of b0/4 outboard, centred on Table 4's neutral-axis height h with a
+  depth of 0.6 h.  It is above water and does not affect any hydrostatic value.
+* Overall length = hull length (the deck is shorter); hull separation = centre
+  line to centre line of the main hulls.
+* The surface is built as one closed surface: per station the outline of
+  (hull ellipses U struts U deck) is computed in 2D, consecutive outlines are
+  stitched, the planar faces where the strut/deck region begins and ends are
+  ear-clipped, and the nose/tail tips collapse to a point/line.  No boolean
+  union is needed and nothing overlaps.
+* Faceting: ellipses are polygons with vertices on the ellipse (inscribed), so
+  areas are about 0.1 % low; the fit is done on the exact shape and the check
+  is done on the mesh.
+
+Catamaran (no Table-4 counterpart)
+----------------------------------
+Two Wigley demihulls, y = +-(B/2)(1 - (2x/L)^2)(1 - (z/T)^2) below the
+waterline, vertical topsides above it, a flat deck at the freeboard; L = 60 m,
+B = 8 m, T = 3 m, separation 24 m.  The two demihulls are separate closed
+bodies (no cross deck): a union of two disjoint watertight bodies is itself
+watertight and nothing is counted twice.
+
+Mass and cross-deck data in the configs
+---------------------------------------
+Total mass = displaced mass (the ``total_mass`` key is omitted); z_G = Table
+4's VCG above the waterline.  Table 4 gives no radii of gyration; assumed:
+roll 0.35 x overall beam (s + B_m), pitch 0.25 x L_oa, yaw 0.26 x L_oa.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import brentq, fsolve
+from scipy.special import gamma
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from swath_fe.geometry import Hull  # noqa: E402
+from swath_fe.geometry.meshing import MeshBuilder  # noqa: E402
+
+FT = 0.3048
+LONG_TON = 1016.047
+RHO = 1025.0
+G = 9.81
+
+#: Table 4 of DTNSRDC 77-0061 as printed (ft, ft^2, long tons, s).
+TABLE4 = {
+    "swath_cva": dict(
+        name="SWATH CVA", model="5266", scale_ratio=50, length_overall=850, length_waterline=751,
+        draft=69.5, demihull_beam_waterline=30.42, demihull_beam_max=70.0, hull_separation=279.0,
+        displacement=101000, waterplane_area=23660, demihull_projected_side_area=53250,
+        demihull_max_sectional_area=3020, neutral_axis_height=68.2, vcg_above_waterline=8.5,
+        gm_transverse=92.0, heave_period=19.8,
+    ),
+    "swath1": dict(
+        name="SWATH 1", model="Modcat 1", scale_ratio=40.96, length_overall=520, length_waterline=440,
+        draft=40.0, demihull_beam_waterline=17.06, demihull_beam_max=30.72, hull_separation=87.5,
+        displacement=22600, waterplane_area=13700, demihull_projected_side_area=19050,
+        demihull_max_sectional_area=877, neutral_axis_height=33.0, vcg_above_waterline=0.0,
+        gm_transverse=87.55, heave_period=10.0,
+    ),
+    "swath4": dict(
+        name="SWATH 4", model="5287", scale_ratio=20.4, length_overall=287.6, length_waterline=226.7,
+        draft=28.0, demihull_beam_waterline=8.0, demihull_beam_max=18.0, hull_separation=75.0,
+        displacement=3960, waterplane_area=2700, demihull_projected_side_area=6760,
+        demihull_max_sectional_area=332, neutral_axis_height=21.0, vcg_above_waterline=3.2,
+        gm_transverse=8.0, heave_period=10.25,
+    ),
+}
+
+#: Fixed tail-shape parameters per ship (tail beam exponent k, tail end depth
+#: fraction e_z) and starting guesses for (L_n / L, L_t / L).  Chosen so that
+#: the solved nose and tail lengths are plausible (see the module docstring).
+SHAPE = {
+    "swath_cva": dict(k=3.0, ez=0.0, guess=(0.05, 0.3)),
+    "swath1": dict(k=3.0, ez=0.15, guess=(0.05, 0.13)),
+    "swath4": dict(k=1.0, ez=0.0, guess=(0.04, 0.45)),
+}
+
+STRUT_END = 0.05  # blunt strut end thickness / b0
+DECK_DEPTH = 0.6  # deck box depth / neutral-axis height
+ACCEPT = 0.03  # Table-4 match tolerance (relative)
+MIN_RING = 2e-3  # smallest ring semi-axis kept next to a tip / (B_m / 2)
+
+
+def table4_si(key: str) -> dict:
+    """Table 4 values of one ship in SI units (m, m^2, kg, s)."""
+    t = TABLE4[key]
+    out = {"name": t["name"], "model": t["model"], "scale_ratio": float(t["scale_ratio"])}
+    for k in ("length_overall", "length_waterline", "draft", "demihull_beam_waterline", "demihull_beam_max",
+              "hull_separation", "neutral_axis_height", "vcg_above_waterline", "gm_transverse"):
+        out[k] = t[k] * FT
+    for k in ("waterplane_area", "demihull_projected_side_area", "demihull_max_sectional_area"):
+        out[k] = t[k] * FT**2
+    out["displacement"] = t["displacement"] * LONG_TON
+    out["heave_period"] = float(t["heave_period"])
+    return out
+
+
+@dataclass(frozen=True)
+class SwathParams:
+    """Shape parameters of a parametric SWATH, SI units (see the module docstring)."""
+
+    length: float
+    hull_beam: float
+    hull_depth: float
+    draft: float
+    separation: float
+    nose_length: float
+    tail_length: float
+    tail_beam_exp: float
+    tail_end_depth: float
+    strut_length: float
+    strut_beam: float
+    strut_q: float
+    strut_end: float
+    deck_bottom: float
+    deck_top: float
+    deck_overhang: float
+    # resolution
+    n_arc: int = 72
+    n_top: int = 7
+    n_strut_stations: int = 100
+    n_aft_stations: int = 32
+    n_fwd_stations: int = 26
+
+    # -- shape functions, x measured from mid-length (m)
+    def radii(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Ellipse semi-axes (a_y, a_z) of the main hull at x, m."""
+        x = np.asarray(x, dtype=float)
+        L = self.length
+        ry = np.ones_like(x)
+        rz = np.ones_like(x)
+        sn = (x - (L / 2 - self.nose_length)) / self.nose_length
+        m = sn > 0
+        ry[m] = np.sqrt(np.clip(1 - sn[m] ** 2, 0, 1))
+        ry[sn >= 1 - 1e-9] = 0.0  # exact tip: the ring collapses to one point
+        rz[m] = ry[m]
+        st = ((-L / 2 + self.tail_length) - x) / self.tail_length
+        m = st > 0
+        stm = np.clip(st[m], 0, 1)
+        rz[m] = 1 - (1 - self.tail_end_depth) * stm**2
+        ry[m] = np.clip(1 - stm**2, 0, 1) ** self.tail_beam_exp
+        ry[st >= 1 - 1e-9] = 0.0  # exact tail end: a point or a knife edge
+        rz[st >= 1 - 1e-9] = self.tail_end_depth
+        return 0.5 * self.hull_beam * ry, 0.5 * self.hull_depth * rz
+
+    def strut_thickness(self, x: np.ndarray) -> np.ndarray:
+        """Strut thickness t(x), m (0 outside the strut)."""
+        s = np.asarray(x, dtype=float) / (0.5 * self.strut_length)
+        inside = np.abs(s) <= 1 + 1e-12
+        body = self.strut_end + (1 - self.strut_end) * np.clip(1 - s**2, 0, 1) ** self.strut_q
+        return np.where(inside, self.strut_beam * body, 0.0)
+
+    @property
+    def zc(self) -> float:
+        return -self.draft + 0.5 * self.hull_depth
+
+
+def _half_seg(w: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Integral of sqrt(1 - u^2/a^2) du over [-w, w]."""
+    r = np.clip(w / np.maximum(a, 1e-300), 0, 1)
+    return a * (r * np.sqrt(1 - r * r) + np.arcsin(r))
+
+
+def _exact_props(p: SwathParams, n: int = 20001) -> dict:
+    """Demihull volume, side area, max section area and waterplane of the exact shape."""
+    x = np.linspace(-p.length / 2, p.length / 2, n)
+    ay, az = p.radii(x)
+    t = p.strut_thickness(x)
+    zc = p.zc
+    strut = t > 0
+    area = np.pi * ay * az + np.where(strut, t * (-zc) - az * _half_seg(t / 2, ay), 0.0)
+    height = np.where(strut, az - zc, 2 * az)
+    return dict(
+        volume=float(np.trapezoid(area, x)),
+        side=float(np.trapezoid(height, x)),
+        amax=float(area.max()),
+        awp=float(np.trapezoid(t, x)),
+        fit_ok=bool(np.all(t[strut] / 2 < 0.95 * ay[strut])),
+    )
+
+
+def fit_swath(key: str) -> SwathParams:
+    """Solve the free shape parameters of a Table-4 SWATH (see the module docstring)."""
+    ref = table4_si(key)
+    shape = SHAPE[key]
+    L, Ls, T = ref["length_overall"], ref["length_waterline"], ref["draft"]
+    b0, Bm = ref["demihull_beam_waterline"], ref["demihull_beam_max"]
+    vol = ref["displacement"] / RHO / 2
+    awp = ref["waterplane_area"] / 2
+    side = ref["demihull_projected_side_area"]
+    amax = ref["demihull_max_sectional_area"]
+    e = STRUT_END
+
+    def cq(q: float) -> float:  # integral of (1 - s^2)^q over [0, 1]
+        return math.sqrt(math.pi) * gamma(q + 1) / (2 * gamma(q + 1.5))
+
+    q = brentq(lambda q: Ls * b0 * (e + (1 - e) * cq(q)) - awp, 1e-4, 50.0)
+    depth = brentq(
+        lambda D: np.pi * Bm * D / 4 + b0 * (T - D / 2) - D / 2 * float(_half_seg(np.array(b0 / 2), np.array(Bm / 2))) - amax,
+        1e-3 * T, T,
+    )
+    h = ref["neutral_axis_height"]
+
+    def make(ln: float, lt: float) -> SwathParams:
+        return SwathParams(
+            length=L, hull_beam=Bm, hull_depth=depth, draft=T, separation=ref["hull_separation"],
+            nose_length=ln, tail_length=lt, tail_beam_exp=shape["k"], tail_end_depth=shape["ez"],
+            strut_length=Ls, strut_beam=b0, strut_q=q, strut_end=e,
+            deck_bottom=h * (1 - DECK_DEPTH / 2), deck_top=h * (1 + DECK_DEPTH / 2), deck_overhang=b0 / 4,
+        )
+
+    def res(u: np.ndarray) -> list[float]:
+        pr = _exact_props(make(*u))
+        return [pr["volume"] / vol - 1, pr["side"] / side - 1]
+
+    sol, _, ier, msg = fsolve(res, np.array(shape["guess"]) * L, full_output=True, xtol=1e-12)
+    if ier != 1 or max(abs(r) for r in res(sol)) > 1e-6:
+        raise RuntimeError(f"{key}: shape fit did not converge ({msg}); residuals {res(sol)}")
+    p = make(float(sol[0]), float(sol[1]))
+    if not _exact_props(p)["fit_ok"]:
+        raise RuntimeError(f"{key}: strut wider than the hull somewhere; change SHAPE")
+    return p
+
+
+# --------------------------------------------------------------------------
+# SWATH mesh
+# --------------------------------------------------------------------------
+def _arc_phis(alpha: float, n_arc: int) -> np.ndarray:
+    """Ellipse parametric angles of the outline arc from the inner to the outer junction.
+
+    Pieces [pi/2 + alpha, pi], [pi, 3pi/2], [3pi/2, 2pi], [2pi, 5pi/2 - alpha] so
+    that the extreme points (max beam, keel) are vertices and the list is
+    mirror-symmetric about the hull centreline.
+    """
+    c2 = n_arc // 4
+    c1 = max((n_arc - 2 * c2) // 2, 2)
+    a = np.linspace(np.pi / 2 + alpha, np.pi, c1 + 1)
+    b = np.linspace(np.pi, 1.5 * np.pi, c2 + 1)[1:]
+    c = 3 * np.pi - b[::-1][1:]
+    c = np.concatenate([c, [2 * np.pi]])
+    d = 3 * np.pi - a[::-1][1:]
+    return np.concatenate([a, b, c, d])
+
+
+def _top_phis(alpha: float, n_top: int) -> np.ndarray:
+    """Angles strictly between the outer and inner junction over the top (increasing)."""
+    return np.linspace(2.5 * np.pi - alpha, 2.5 * np.pi + alpha, n_top + 2)[1:-1]
+
+
+def _ellipse(yc: float, zc: float, ay: float, az: float, phi: np.ndarray) -> np.ndarray:
+    return np.column_stack([yc + ay * np.cos(phi), zc + az * np.sin(phi)])
+
+
+def _mirror_close(half: np.ndarray) -> np.ndarray:
+    """Full CCW ring from its port half running from the bottom to the top centre point."""
+    mir = half[::-1].copy()
+    mir[:, 0] *= -1
+    return np.vstack([half, mir[1:-1]])
+
+
+def _mirror_ring(ring: np.ndarray) -> np.ndarray:
+    """Starboard copy of a port ring, kept counter-clockwise."""
+    m = ring[::-1].copy()
+    m[:, 0] *= -1
+    return m
+
+
+def build_swath(p: SwathParams) -> tuple[np.ndarray, np.ndarray]:
+    """Closed surface of a parametric SWATH, x from mid-length, z from the waterline.
+
+    Returns
+    -------
+    vertices : (nv, 3) float, m
+    faces : (nf, 3) int, outward winding
+    """
+    L = p.length
+    yc = 0.5 * p.separation
+    zc = p.zc
+    xa, xf = -0.5 * p.strut_length, 0.5 * p.strut_length
+    zd0, zd1 = p.deck_bottom, p.deck_top
+    yd = yc + 0.5 * p.strut_beam + p.deck_overhang
+
+    # Region B: strut + deck, stations clustered at the blunt strut ends.
+    u = np.linspace(0.0, 1.0, p.n_strut_stations + 1)
+    xb = -np.cos(np.pi * u) * 0.5 * p.strut_length
+    xb[0], xb[-1] = xa, xf
+    ayb, azb = p.radii(xb)
+    tb = p.strut_thickness(xb)
+    alpha = np.arcsin(tb / (2 * ayb))
+
+    def port_half(k: int, *, transition: bool) -> np.ndarray:
+        t, ay, az, al = tb[k], ayb[k], azb[k], alpha[k]
+        yi, yo = yc - t / 2, yc + t / 2
+        arc = _ellipse(yc, zc, ay, az, _arc_phis(al, p.n_arc))
+        zj_i, zj_o = arc[0, 1], arc[-1, 1]
+        if transition:
+            # the planar end face: the leg ends on the top arc of the ellipse
+            mid = _ellipse(yc, zc, ay, az, _top_phis(al, p.n_top))[::-1]
+            arc = np.vstack([arc[:1], mid, arc[-1:]])
+        pts = [
+            [0.0, zd0], [yi / 2, zd0],
+            [yi, zd0], [yi, zd0 / 2], [yi, 0.0], [yi, zj_i / 2],
+            *arc.tolist(),
+            [yo, zj_o / 2], [yo, 0.0], [yo, zd0 / 2], [yo, zd0],
+            [yd, zd0], [yd, 0.5 * (zd0 + zd1)], [yd, zd1], [yd / 2, zd1], [0.0, zd1],
+        ]
+        return np.asarray(pts, dtype=float)
+
+    mb = MeshBuilder(merge_tol=1e-9 * L)
+    rings_b = [_mirror_close(port_half(k, transition=False)) for k in range(xb.size)]
+    mb.loft(xb, rings_b)
+    mb.cap(xa, _mirror_close(port_half(0, transition=True)), outward=-1)
+    mb.cap(xf, _mirror_close(port_half(xb.size - 1, transition=True)), outward=+1)
+
+    # Regions A: hull only, aft (tail) and forward (nose, clustered at the tip
+    # where the ellipsoid's radius varies like a square root).
+    ua = np.linspace(0.0, 1.0, p.n_aft_stations + 1)
+    # uniform towards the tail: its radii vanish like powers of the distance to
+    # the tip, and clustering would make nearly coincident rings there
+    xaft = -L / 2 + (xa + L / 2) * ua
+    xaft[0], xaft[-1] = -L / 2, xa
+    uf = np.linspace(0.0, 1.0, p.n_fwd_stations + 1)
+    xfwd = xf + (L / 2 - xf) * np.sin(0.5 * np.pi * uf)
+    xfwd[0], xfwd[-1] = xf, L / 2
+    for xs, al in ((xaft, alpha[0]), (xfwd, alpha[-1])):
+        phis = np.concatenate([_arc_phis(al, p.n_arc), _top_phis(al, p.n_top)])
+        ay, az = p.radii(xs)
+        if xs is xaft:
+            ay[-1], az[-1] = ayb[0], azb[0]
+        else:
+            ay[0], az[0] = ayb[-1], azb[-1]
+        is_aft = xs is xaft
+        # Rings that are nearly a point or a line (but not exactly) next to a
+        # tip would leave vertices closer than the STL's float32 resolution;
+        # skip them and close the hull directly onto the exact tip ring.
+        tip = np.zeros(xs.size, dtype=bool)
+        tip[0 if is_aft else -1] = True
+        keep = tip | (np.minimum(ay, az) > MIN_RING * 0.5 * p.hull_beam)
+        xs, ay, az = xs[keep], ay[keep], az[keep]
+        port = [_ellipse(yc, zc, ay[i], az[i], phis) for i in range(xs.size)]
+        mb.loft(xs, port)
+        mb.loft(xs, [_mirror_ring(r) for r in port])
+    v, f = mb.build()
+    return v, f
+
+
+# --------------------------------------------------------------------------
+# Catamaran mesh
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class CatamaranParams:
+    """Wigley catamaran (see the module docstring), SI units."""
+
+    length: float = 60.0
+    beam: float = 8.0
+    draft: float = 3.0
+    separation: float = 24.0
+    freeboard: float = 4.0
+    n_side: int = 24
+    n_stations: int = 120
+
+
+def build_catamaran(p: CatamaranParams) -> tuple[np.ndarray, np.ndarray]:
+    """Two closed Wigley demihulls, x from mid-length, z from the waterline."""
+    u = np.linspace(0.0, 1.0, p.n_stations + 1)
+    xs = -np.cos(np.pi * u) * 0.5 * p.length
+    yc = 0.5 * p.separation
+    zs = -p.draft * np.cos(0.5 * np.pi * np.linspace(0, 1, p.n_side + 1))[1:]  # (-T, 0]
+    zs[-1] = 0.0
+    mb = MeshBuilder(merge_tol=1e-9 * p.length)
+    port = []
+    for x in xs:
+        b = 0.5 * p.beam * max(1 - (2 * x / p.length) ** 2, 0.0)
+        hw = b * (1 - (zs / p.draft) ** 2)
+        out_side = np.column_stack([yc + hw, zs])
+        top_o = [[yc + b, 0.5 * p.freeboard], [yc + b, p.freeboard]]
+        top_i = [[yc - b, p.freeboard], [yc - b, 0.5 * p.freeboard]]
+        in_side = np.column_stack([yc - hw, zs])[::-1]
+        ring = np.vstack([[[yc, -p.draft]], out_side, top_o, [[yc, p.freeboard]], top_i, in_side])
+        port.append(ring)
+    mb.loft(xs, port)
+    mb.loft(xs, [_mirror_ring(r) for r in port])
+    return mb.build()
+
+
+# --------------------------------------------------------------------------
+# Files
+# --------------------------------------------------------------------------
+def _write_stl(path: Path, v: np.ndarray, f: np.ndarray) -> None:
+    import trimesh
+
+    mesh = trimesh.Trimesh(v, f, process=False)
+    data = trimesh.exchange.stl.export_stl(mesh)
+    path.write_bytes(data)
+
+
+def _fmt(x) -> str:
+    if isinstance(x, str):
+        return '"' + x.replace('"', '\\"') + '"'
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(_fmt(e) for e in x) + "]"
+    if isinstance(x, int):
+        return str(x)
+    return repr(float(f"{float(x):.12g}"))
+
+
+def _toml(tables: dict, header: str) -> str:
+    lines = [header.rstrip(), ""]
+    for name, tab in tables.items():
+        lines.append(f"[{name}]")
+        for k, val in tab.items():
+            if k.startswith("#"):
+                lines.append(f"# {val}")
+            else:
+                lines.append(f"{k} = {_fmt(val)}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def radii_of_gyration(length_overall: float, overall_beam: float) -> dict:
+    """Assumed radii of gyration (Table 4 has none), m."""
+    return dict(
+        radius_of_gyration_roll=0.35 * overall_beam,
+        radius_of_gyration_pitch=0.25 * length_overall,
+        radius_of_gyration_yaw=0.26 * length_overall,
+    )
+
+
+def swath_config(key: str, p: SwathParams) -> str:
+    ref = table4_si(key)
+    mass = {"#0": "total_mass (kg) omitted: defaults to the displaced mass",
+            "z_g": ref["vcg_above_waterline"]}
+    mass["#1"] = "radii of gyration: Table 4 gives none; roll 0.35 x (s + B_m), pitch 0.25 L, yaw 0.26 L (assumed)"
+    mass.update(radii_of_gyration(ref["length_overall"], ref["hull_separation"] + ref["demihull_beam_max"]))
+    refd = {"source": "DTNSRDC 77-0061 Table 4, converted to SI (1 ft = 0.3048 m, 1 LT = 1016.047 kg)"}
+    for k in ("name", "model", "scale_ratio", "length_overall", "length_waterline", "draft",
+              "demihull_beam_waterline", "demihull_beam_max", "hull_separation", "displacement",
+              "waterplane_area", "demihull_projected_side_area", "demihull_max_sectional_area",
+              "neutral_axis_height", "vcg_above_waterline", "gm_transverse", "heave_period"):
+        refd[k] = ref[k]
+    refd["#0"] = "waterplane_area is the total of both struts; side and sectional areas are per demihull"
+    if key == "swath1":
+        refd["#1"] = "gm_transverse 87.55 ft as printed is suspect (geometry gives BM ~ 33 ft): derive GM from geometry and z_g"
+        refd["gm_transverse_suspect"] = True
+    tables = {
+        "hull": {
+            "file": f"{key}.stl", "units": "m", "scale": 1.0,
+            "#0": "the STL has x = 0 at the aft end and the keel at z = 0",
+            "translate": [-p.length / 2, 0.0, 0.0], "draft": p.draft, "twin": True,
+        },
+        "stations": {"n": 40},
+        "environment": {"rho": RHO, "g": G},
+        "mass": mass,
+        "crossdeck": {"neutral_axis_height": ref["neutral_axis_height"],
+                      "#0": "deck box in the mesh, m above the waterline",
+                      "box_bottom": p.deck_bottom, "box_top": p.deck_top},
+        "reference": refd,
+        "generator": {"#0": "shape parameters written by examples/generate_swath.py (m)",
+                      **{k: v for k, v in asdict(p).items()}},
+    }
+    return _toml(tables, f"# {ref['name']}: configuration written by examples/generate_swath.py; edit the script, not this file.")
+
+
+def catamaran_config(p: CatamaranParams) -> str:
+    mass = {"#0": "total_mass (kg) omitted: defaults to the displaced mass",
+            "z_g": 2.0,
+            "#1": "z_g and radii of gyration assumed (no source data)"}
+    mass.update(radii_of_gyration(p.length, p.separation + p.beam))
+    tables = {
+        "hull": {"file": "catamaran.stl", "units": "m", "scale": 1.0,
+                 "#0": "the STL has x = 0 at the aft end and the keel at z = 0",
+                 "translate": [-p.length / 2, 0.0, 0.0], "draft": p.draft, "twin": True},
+        "stations": {"n": 40},
+        "environment": {"rho": RHO, "g": G},
+        "mass": mass,
+        "crossdeck": {"neutral_axis_height": p.freeboard + 1.0,
+                      "#0": "no cross deck in the mesh; assumed 1 m above the demihull decks"},
+        "reference": {"source": "none: Wigley catamaran defined by the generator",
+                      "name": "Wigley catamaran", "length_overall": p.length, "length_waterline": p.length,
+                      "draft": p.draft, "demihull_beam_waterline": p.beam, "demihull_beam_max": p.beam,
+                      "hull_separation": p.separation,
+                      "displacement": RHO * 2 * (4.0 / 9.0) * p.length * p.beam * p.draft},
+        "generator": {**asdict(p)},
+    }
+    return _toml(tables, "# Wigley catamaran: configuration written by examples/generate_swath.py; edit the script, not this file.")
+
+
+def to_cad(v: np.ndarray, length: float, draft: float) -> np.ndarray:
+    """Move a mesh from waterline axes to CAD placement (x from the aft end, keel at z = 0)."""
+    out = v.copy()
+    out[:, 0] += length / 2
+    out[:, 2] += draft
+    return out
+
+
+SHIPS = ("swath_cva", "swath1", "swath4")
+
+
+def generate(outdir: Path = HERE) -> dict[str, Path]:
+    """Write every example STL and TOML; return the config paths."""
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    for key in SHIPS:
+        p = fit_swath(key)
+        v, f = build_swath(p)
+        _write_stl(outdir / f"{key}.stl", to_cad(v, p.length, p.draft), f)
+        (outdir / f"{key}.toml").write_text(swath_config(key, p), encoding="utf-8")
+        paths[key] = outdir / f"{key}.toml"
+    c = CatamaranParams()
+    v, f = build_catamaran(c)
+    _write_stl(outdir / "catamaran.stl", to_cad(v, c.length, c.draft), f)
+    (outdir / "catamaran.toml").write_text(catamaran_config(c), encoding="utf-8")
+    paths["catamaran"] = outdir / "catamaran.toml"
+    for key, cfg in paths.items():
+        # the STL is float32: make sure the file, as read back, is still closed
+        hull, _ = load_config_hull(cfg)
+        if not hull.watertight:
+            raise RuntimeError(f"{cfg.with_suffix('.stl')} is not watertight after writing")
+    return paths
+
+
+def load_config_hull(config: Path) -> tuple[Hull, dict]:
+    """Load the hull of a config file (the [hull] table), returning (hull, config dict)."""
+    import tomllib
+
+    cfg = tomllib.loads(Path(config).read_text(encoding="utf-8"))
+    h = cfg["hull"]
+    hull = Hull.from_file(
+        Path(config).parent / h["file"], units=h.get("units", "m"), scale=h.get("scale", 1.0),
+        translate=h.get("translate", (0, 0, 0)), draft=h.get("draft"), twin=h.get("twin"),
+    )
+    return hull, cfg
+
+
+COMPARED = (
+    ("length_overall", "L_oa", "m"),
+    ("length_waterline", "L_wl", "m"),
+    ("draft", "draft", "m"),
+    ("demihull_beam_waterline", "b_wl demihull", "m"),
+    ("demihull_beam_max", "B_max demihull", "m"),
+    ("hull_separation", "separation", "m"),
+    ("displacement", "displacement", "t"),
+    ("waterplane_area", "A_wp total", "m2"),
+    ("demihull_projected_side_area", "A_side demihull", "m2"),
+    ("demihull_max_sectional_area", "A_max demihull", "m2"),
+)
+
+
+def measured(hull: Hull, rho: float = RHO) -> dict:
+    """The Table-4 quantities measured on a hull mesh (SI; displacement in kg)."""
+    hs = hull.hydrostatics(rho=rho)
+    pa = hull.particulars()
+    return dict(
+        length_overall=pa.length_overall, length_waterline=pa.length_waterline, draft=pa.draft,
+        demihull_beam_waterline=pa.beam_waterline_demihull, demihull_beam_max=pa.beam_max_demihull,
+        hull_separation=pa.hull_separation, displacement=hs.displacement,
+        waterplane_area=hs.waterplane_area, demihull_projected_side_area=hs.side_area_demihull,
+        demihull_max_sectional_area=pa.max_section_area_demihull,
+    )
+
+
+def compare(config: Path) -> list[tuple[str, str, float, float, float]]:
+    """Rows (label, unit, Table 4, mesh, relative error) for one ship config."""
+    hull, cfg = load_config_hull(config)
+    ref = cfg["reference"]
+    got = measured(hull, cfg["environment"]["rho"])
+    rows = []
+    for key, label, unit in COMPARED:
+        r, g = ref[key], got[key]
+        scale = 1e-3 if unit == "t" else 1.0
+        rows.append((label, unit, r * scale, g * scale, g / r - 1))
+    return rows
+
+
+def check(paths: dict[str, Path]) -> bool:
+    ok = True
+    for key in SHIPS:
+        rows = compare(paths[key])
+        print(f"\n{TABLE4[key]['name']}  ({paths[key].name})")
+        print(f"  {'quantity':<18}{'unit':>5}{'Table 4':>14}{'mesh':>14}{'error':>9}")
+        for label, unit, r, g, e in rows:
+            flag = "" if abs(e) <= ACCEPT else "  <-- exceeds 3 %"
+            ok &= abs(e) <= ACCEPT
+            print(f"  {label:<18}{unit:>5}{r:>14.2f}{g:>14.2f}{100 * e:>8.2f}%{flag}")
+        hull, cfg = load_config_hull(paths[key])
+        hs = hull.hydrostatics(z_g=cfg["mass"]["z_g"])
+        gm_ref = cfg["reference"]["gm_transverse"]
+        note = " (printed value suspect)" if cfg["reference"].get("gm_transverse_suspect") else ""
+        print(f"  info: GM_T from geometry and z_g = {hs.gm_t:.2f} m; Table 4 {gm_ref:.2f} m{note}; "
+              f"BM_T = {hs.bm_t:.2f} m, z_B = {hs.vcb:.2f} m, faces = {hull.faces.shape[0]}")
+    return ok
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=HERE, help="output directory (default: examples/)")
+    ap.add_argument("--check", action="store_true", help="print the Table-4 comparison")
+    args = ap.parse_args(argv)
+    paths = generate(args.out)
+    for k, pth in paths.items():
+        stl = pth.with_suffix(".stl")
+        print(f"wrote {stl} ({stl.stat().st_size / 1e6:.2f} MB) and {pth.name}")
+    if args.check:
+        return 0 if check(paths) else 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,475 @@
+"""Tests of swath_fe.geometry: slicing, stations, hydrostatics, validation, examples.
+
+Three layers: closed forms on analytic hulls built in ``helpers_geometry``
+(tolerances follow the faceting error (2 pi / n)^2 / 6 ~ 1.3e-5 of the
+720-gon), invariances (translation), and the report's Table 4 for the example
+ships (3 %, the issue's acceptance figure).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import logging
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from swath_fe.geometry import TOL, Hull, slice_mesh
+from swath_fe.geometry.meshing import triangulate_polygon
+
+sys.path.insert(0, str(Path(__file__).parent))
+import helpers_geometry as hg  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+
+FACET_RTOL = 5e-5  # relative faceting error allowance for the 720-gon
+EXACT_RTOL = 1e-10  # polyhedral quantities that are exact on the mesh
+
+
+def _load_generator():
+    spec = importlib.util.spec_from_file_location("generate_swath", EXAMPLES / "generate_swath.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("generate_swath", mod)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def gen():
+    return _load_generator()
+
+
+@pytest.fixture(scope="module")
+def twin():
+    p = hg.PrismaticTwin()
+    v, f = p.mesh()
+    return p, Hull.from_mesh(v, f, source="prismatic-twin")
+
+
+def _has_hydro() -> bool:
+    return importlib.util.find_spec("swath_fe.hydro") is not None
+
+
+needs_hydro = pytest.mark.skipif(not _has_hydro(), reason="swath_fe.hydro (the section solver) is not available")
+
+
+# --------------------------------------------------------------------------
+# Analytic shapes
+# --------------------------------------------------------------------------
+def test_prismatic_twin_section_properties(twin):
+    p, hull = twin
+    assert hull.twin and hull.watertight
+    st = hull.section_at(1.7)
+    assert st.kind == "surface-piercing"
+    assert st.mirror
+    assert st.area == pytest.approx(p.area, rel=FACET_RTOL)
+    assert st.demihull_area == pytest.approx(p.demihull_area, rel=FACET_RTOL)
+    assert st.centroid[0] == pytest.approx(0.0, abs=1e-9)
+    assert st.centroid[1] == pytest.approx(p.z_centroid, abs=FACET_RTOL * p.radius)
+    assert st.demihull_centroid[0] == pytest.approx(p.yc, abs=1e-9)
+    # the waterline is cut through flat strut walls: exact
+    assert st.waterline_breadth == pytest.approx(p.waterline_breadth, rel=EXACT_RTOL)
+    assert st.waterline_inertia == pytest.approx(p.waterline_inertia, rel=EXACT_RTOL)
+
+
+def test_prismatic_twin_contour_format(twin):
+    p, hull = twin
+    st = hull.section_at(0.0)
+    assert len(st.contours) == 1
+    c = st.contours[0]
+    assert c.ndim == 2 and c.shape[1] == 2
+    # open polyline: ends exactly on the waterline, interior strictly below
+    assert c[0, 1] == 0.0 and c[-1, 1] == 0.0
+    assert np.all(c[1:-1, 1] < 0)
+    assert np.all(c[:, 0] > 0)  # port demihull only (mirror=True)
+    # counter-clockwise around the body (implicitly closed along z = 0)
+    y, z = c[:, 0], c[:, 1]
+    assert 0.5 * np.sum(y * np.roll(z, -1) - np.roll(y, -1) * z) > 0
+    # no duplicate or collinear vertices: the two strut walls are single edges
+    d = np.linalg.norm(np.diff(c, axis=0), axis=1)
+    assert d.min() > 1e-6
+    assert c[1, 0] == pytest.approx(c[0, 0]) and c[-2, 0] == pytest.approx(c[-1, 0])
+    assert {round(c[0, 0], 9), round(c[-1, 0], 9)} == {round(p.yc - p.width / 2, 9), round(p.yc + p.width / 2, 9)}
+
+
+def test_prismatic_twin_hydrostatics(twin):
+    p, hull = twin
+    hs = hull.hydrostatics(z_g=1.0)
+    assert hs.volume == pytest.approx(p.volume, rel=FACET_RTOL)
+    assert hs.displacement == pytest.approx(1025.0 * hs.volume)
+    assert hs.lcb == pytest.approx(p.x0, abs=1e-9)
+    assert hs.tcb == pytest.approx(0.0, abs=1e-9)
+    assert hs.vcb == pytest.approx(p.z_centroid, abs=FACET_RTOL * p.radius)
+    assert hs.waterplane_area == pytest.approx(p.waterplane_area, rel=EXACT_RTOL)
+    assert hs.lcf == pytest.approx(p.x0, abs=1e-9)
+    assert hs.i_t == pytest.approx(p.i_t, rel=EXACT_RTOL)
+    assert hs.i_l == pytest.approx(p.i_l, rel=EXACT_RTOL)
+    assert hs.bm_t == pytest.approx(p.i_t / p.volume, rel=FACET_RTOL)
+    assert hs.gm_t == pytest.approx(hs.vcb + hs.bm_t - 1.0)
+    assert hs.gm_l == pytest.approx(hs.vcb + hs.bm_l - 1.0)
+    assert hs.wetted_surface == pytest.approx(p.wetted_surface, rel=FACET_RTOL)
+    assert hs.side_area_demihull == pytest.approx(p.side_area_demihull, rel=EXACT_RTOL)
+    assert hs.side_area == pytest.approx(2 * p.side_area_demihull, rel=EXACT_RTOL)
+
+
+def test_box_barge_is_exact_monohull():
+    L, B, T = 20.0, 5.0, 2.0
+    v, f = hg.box_mesh(L, B, T, 1.0)
+    hull = Hull.from_mesh(v, f, source="box")
+    assert not hull.twin
+    hs = hull.hydrostatics(kg=3.0)  # KG above the keel
+    assert hs.volume == pytest.approx(L * B * T, rel=1e-12)
+    assert hs.vcb == pytest.approx(-T / 2, rel=1e-12)
+    assert hs.bm_t == pytest.approx(B**2 / (12 * T), rel=1e-12)
+    assert hs.bm_l == pytest.approx(L**2 / (12 * T), rel=1e-12)
+    assert hs.z_g == pytest.approx(3.0 - T)
+    assert hs.gm_t == pytest.approx(-T / 2 + B**2 / (12 * T) - (3.0 - T), rel=1e-12)
+    assert hs.wetted_surface == pytest.approx(L * B + 2 * L * T + 2 * B * T, rel=1e-12)
+    assert hs.side_area_demihull == pytest.approx(L * T, rel=1e-12)
+    st = hull.section_at(0.0)
+    assert not st.mirror and st.kind == "surface-piercing"
+    assert st.area == pytest.approx(B * T) and st.waterline_breadth == pytest.approx(B)
+    assert st.waterline_inertia == pytest.approx(B**3 / 12)
+    with pytest.raises(ValueError, match="z_g or kg, not both"):
+        hull.hydrostatics(z_g=1.0, kg=1.0)
+
+
+def test_several_pieces_per_side():
+    v, f, exp = hg.two_piece_twin()
+    hull = Hull.from_mesh(v, f, source="two-piece")
+    assert hull.twin
+    st = hull.section_at(2.0)
+    assert st.kind == "surface-piercing"
+    assert len(st.contours) == exp["n_pieces_per_side"]
+    kinds = sorted(bool(c[0, 1] == 0.0 and c[-1, 1] == 0.0) for c in st.contours)
+    assert kinds == [False, True]  # one closed submerged hull, one open strut
+    assert st.area == pytest.approx(exp["area"], rel=1e-12)
+    assert st.waterline_breadth == pytest.approx(exp["waterline_breadth"], rel=1e-12)
+    assert hull.hydrostatics().volume == pytest.approx(exp["volume"], rel=1e-12)
+
+
+def test_submerged_and_dry_kinds(twin):
+    p, hull = twin
+    assert hull.section_at(p.x0 + p.length).kind == "dry"
+    dry = hull.section_at(p.x0 + p.length)
+    assert dry.section is None and dry.contours == () and "misses" in dry.note
+    # a fully submerged body: cut the prismatic twin's struts below the waterline
+    v, f = hg.PrismaticTwin(top=-0.5).mesh()
+    sub = Hull.from_mesh(v, f, source="submerged twin").section_at(0.0)
+    assert sub.kind == "submerged"
+    c = sub.contours[0]
+    assert np.all(c[:, 1] < 0) and not np.allclose(c[0], c[-1])
+    assert sub.waterline_breadth == 0.0
+
+
+def test_slice_mesh_loops_are_closed_and_ccw(twin):
+    _, hull = twin
+    loops = slice_mesh(hull.vertices, hull.faces, [-3.0, 0.0, 100.0], axis=0)
+    assert len(loops[0]) == 2 and len(loops[1]) == 2 and loops[2] == []
+    for pts, closed in loops[0]:
+        y, z = pts[:, 0], pts[:, 1]
+        assert closed and 0.5 * np.sum(y * np.roll(z, -1) - np.roll(y, -1) * z) > 0
+
+
+def test_triangulate_polygon_nonconvex():
+    # an L-shape with a collinear vertex on one edge: no T-junction, full area
+    p = np.array([[0, 0], [2, 0], [4, 0], [4, 1], [1, 1], [1, 3], [0, 3]], dtype=float)
+    tri = triangulate_polygon(p)
+    assert tri.shape == (5, 3)
+    a = p[tri]
+    area = 0.5 * ((a[:, 1, 0] - a[:, 0, 0]) * (a[:, 2, 1] - a[:, 0, 1]) - (a[:, 1, 1] - a[:, 0, 1]) * (a[:, 2, 0] - a[:, 0, 0]))
+    assert np.all(area > 0) and area.sum() == pytest.approx(6.0)
+
+
+# --------------------------------------------------------------------------
+# Invariance
+# --------------------------------------------------------------------------
+def test_translation_in_x_changes_only_x(twin):
+    p, hull = twin
+    shift = 13.7
+    v, f = p.mesh()
+    moved = Hull.from_mesh(v, f, translate=(shift, 0.0, 0.0), source="moved")
+    a = hull.stations(12)
+    b = moved.stations(12)
+    for sa, sb in zip(a, b):
+        assert sb.x == pytest.approx(sa.x + shift, abs=1e-9)
+        assert sb.dx == pytest.approx(sa.dx, rel=1e-12)
+        assert sb.kind == sa.kind
+        for name in ("area", "demihull_area", "waterline_breadth", "waterline_inertia"):
+            assert getattr(sb, name) == pytest.approx(getattr(sa, name), rel=1e-9)
+        np.testing.assert_allclose(sb.centroid, sa.centroid, atol=1e-9)
+        for ca, cb in zip(sa.contours, sb.contours):
+            np.testing.assert_allclose(cb, ca, atol=1e-9)
+    ha, hb = hull.hydrostatics(z_g=0.5), moved.hydrostatics(z_g=0.5)
+    for name in ("volume", "vcb", "waterplane_area", "i_t", "i_l", "bm_t", "bm_l", "gm_t", "gm_l",
+                 "wetted_surface", "side_area"):
+        assert getattr(hb, name) == pytest.approx(getattr(ha, name), rel=1e-9, abs=1e-9)
+    assert hb.lcb == pytest.approx(ha.lcb + shift, abs=1e-9)
+    assert hb.lcf == pytest.approx(ha.lcf + shift, abs=1e-9)
+
+
+def test_placement_units_scale_and_draft(twin, tmp_path):
+    p, hull = twin
+    v, f = p.mesh()
+    # CAD placement in mm with the keel at z = 0: draft brings the waterline to z = 0
+    keel = p.zc - p.radius
+    cad = v.copy()
+    cad[:, 2] -= keel
+    path = tmp_path / "twin_mm.stl"
+    trimesh.Trimesh(cad * 1000.0, f, process=False).export(path)
+    placed = Hull.from_file(path, units="mm", draft=-keel)
+    hs0, hs1 = hull.hydrostatics(), placed.hydrostatics()
+    assert hs1.volume == pytest.approx(hs0.volume, rel=1e-5)  # STL is float32
+    assert hs1.vcb == pytest.approx(hs0.vcb, abs=1e-4)
+    assert placed.twin
+
+
+@pytest.mark.parametrize("ext", ["obj", "ply", "off"])
+def test_other_formats(twin, tmp_path, ext):
+    p, hull = twin
+    v, f = p.mesh()
+    path = tmp_path / f"twin.{ext}"
+    trimesh.Trimesh(v, f, process=False).export(path)
+    other = Hull.from_file(path)
+    assert other.hydrostatics().volume == pytest.approx(hull.hydrostatics().volume, rel=1e-6)
+
+
+# --------------------------------------------------------------------------
+# Validation: every bad input gets a message naming the file, problem, value
+# --------------------------------------------------------------------------
+def test_missing_file(tmp_path):
+    with pytest.raises(ValueError, match=r"nope\.stl.*no such file"):
+        Hull.from_file(tmp_path / "nope.stl")
+
+
+def test_empty_file(tmp_path):
+    path = tmp_path / "empty.stl"
+    path.write_bytes(b"")
+    with pytest.raises(ValueError, match=r"empty\.stl.*empty \(0 bytes\)"):
+        Hull.from_file(path)
+
+
+def test_unreadable_file(tmp_path):
+    path = tmp_path / "junk.stl"
+    path.write_text("this is not a mesh\n")
+    with pytest.raises(ValueError, match=r"junk\.stl.*(no triangles could be read|cannot read)"):
+        Hull.from_file(path)
+
+
+def test_non_finite_vertices(twin):
+    p, _ = twin
+    v, f = p.mesh()
+    v[17, 1] = np.nan
+    with pytest.raises(ValueError, match=r"'nanhull'.*non-finite vertices, first is vertex 17"):
+        Hull.from_mesh(v, f, source="nanhull")
+
+
+def test_nothing_below_waterline(twin):
+    p, _ = twin
+    v, f = p.mesh()
+    with pytest.raises(ValueError, match=r"nothing below the waterline \(lowest z = 93 m.*draft=-100"):
+        Hull.from_mesh(v, f, draft=-100.0, source="floating")
+
+
+def test_unknown_units(twin):
+    p, _ = twin
+    v, f = p.mesh()
+    with pytest.raises(ValueError, match=r"unknown units 'furlong'"):
+        Hull.from_mesh(v, f, units="furlong")
+
+
+def test_twin_not_symmetric_reports_asymmetry(twin):
+    p, _ = twin
+    v, f = p.mesh()
+    v = v.copy()
+    v[v[:, 1] > 0, 1] += 0.05  # port demihull moved outboard by 5 cm
+    with pytest.raises(ValueError, match=r"not symmetric about y = 0: measured asymmetry 0\.05 m"):
+        Hull.from_mesh(v, f, source="lopsided")
+    # within a looser tolerance it loads, and the asymmetry is reported
+    h = Hull.from_mesh(v, f, symmetry_tol=0.1, source="lopsided")
+    assert h.asymmetry == pytest.approx(0.05, rel=1e-6)
+
+
+def test_open_below_waterline_is_rejected(twin):
+    p, _ = twin
+    v, f = p.mesh()
+    c = v[f].mean(axis=1)
+    hole = (c[:, 2] < p.zc - 0.999 * p.radius) & (c[:, 1] > 0)  # the port keel strip
+    with pytest.raises(ValueError, match=r"open mesh whose sections do not close below the waterline: \d+ boundary edges"):
+        Hull.from_mesh(v, f[~hole], source="holed")
+
+
+def test_open_above_waterline_still_works(twin, caplog):
+    p, hull = twin
+    v, f = p.mesh()
+    c = v[f].mean(axis=1)
+    roof = c[:, 2] > p.top - 1e-9  # remove the strut tops (above water)
+    with caplog.at_level(logging.WARNING, logger="swath_fe.geometry"):
+        opened = Hull.from_mesh(v, f[~roof], source="roofless")
+    assert not opened.watertight
+    assert "not watertight" in caplog.text
+    assert opened.hydrostatics().volume == pytest.approx(hull.hydrostatics().volume, rel=1e-12)
+    a, b = opened.section_at(0.0), hull.section_at(0.0)
+    assert a.area == pytest.approx(b.area, rel=1e-12) and a.kind == "surface-piercing"
+
+
+def test_inconsistent_winding_is_rejected(twin):
+    p, _ = twin
+    v, f = p.mesh()
+    f = f.copy()
+    f[5] = f[5, ::-1]
+    with pytest.raises(ValueError, match="winding is inconsistent"):
+        Hull.from_mesh(v, f, source="flipped face")
+
+
+def test_inside_out_mesh_is_flipped(twin, caplog):
+    p, hull = twin
+    v, f = p.mesh()
+    with caplog.at_level(logging.WARNING, logger="swath_fe.geometry"):
+        inv = Hull.from_mesh(v, f[:, ::-1], source="inverted")
+    assert "inside out" in caplog.text
+    assert inv.hydrostatics().volume == pytest.approx(hull.hydrostatics().volume, rel=1e-12)
+
+
+def test_bad_station_arguments(twin):
+    _, hull = twin
+    with pytest.raises(ValueError, match="number of stations must be >= 1, got 0"):
+        hull.stations(0)
+    with pytest.raises(ValueError, match="finite"):
+        hull.section_at(float("nan"))
+
+
+# --------------------------------------------------------------------------
+# Stations and strips
+# --------------------------------------------------------------------------
+def test_default_midpoint_strips_cover_wetted_length(twin):
+    p, hull = twin
+    st = hull.stations()
+    assert len(st) == 40
+    dx = np.array([s.dx for s in st])
+    np.testing.assert_allclose(dx, p.length / 40)
+    assert st[0].x == pytest.approx(p.x0 - p.length / 2 + p.length / 80)
+    explicit = hull.stations(x=[s.x for s in st])
+    np.testing.assert_allclose([s.dx for s in explicit], dx, rtol=1e-12)
+
+
+def test_degenerate_tips_are_dropped(gen, caplog):
+    hull, _ = gen.load_config_hull(EXAMPLES / "catamaran.toml")
+    x0, x1 = hull.wetted_extent
+    half = 0.5 * (x1 - x0)
+    assert x0 == pytest.approx(-half)
+    with caplog.at_level(logging.DEBUG, logger="swath_fe.geometry"):
+        tip = hull.section_at(half - 1e-3)
+    assert tip.kind == "dry" and tip.section is None and tip.contours == ()
+    assert "degenerate" in tip.note and "degenerate" in caplog.text
+    assert 0 < tip.area < TOL.degenerate_area_rel * hull.section_at(0.0).area
+    assert len(tip.all_contours) == 2  # the measured pieces are kept for inspection
+
+
+@pytest.mark.parametrize("ship", ["swath_cva", "swath1", "swath4", "catamaran"])
+def test_strip_volume_matches_mesh(gen, ship):
+    hull, cfg = gen.load_config_hull(EXAMPLES / f"{ship}.toml")
+    n = cfg["stations"]["n"]
+    assert n == 40
+    st = hull.stations(n)
+    strip = sum(s.area * s.dx for s in st)
+    assert strip == pytest.approx(hull.hydrostatics().volume, rel=0.005)
+
+
+def test_swath_station_kinds(gen):
+    hull, _ = gen.load_config_hull(EXAMPLES / "swath4.toml")
+    st = hull.stations(40)
+    kinds = [s.kind for s in st]
+    assert kinds[len(kinds) // 2] == "surface-piercing"
+    assert "submerged" in kinds  # main hulls beyond the strut ends
+    mid = st[len(st) // 2]
+    assert mid.mirror and len(mid.contours) == 1 and np.all(mid.contours[0][:, 0] > 0)
+
+
+@needs_hydro
+@pytest.mark.parametrize("ship", ["swath4", "catamaran"])
+def test_sections_build_for_every_station(gen, ship):
+    from swath_fe.hydro import Section
+
+    hull, _ = gen.load_config_hull(EXAMPLES / f"{ship}.toml")
+    for s in hull.stations(40, n_panels=40):
+        if s.kind == "dry":
+            assert s.section is None
+        else:
+            assert isinstance(s.section, Section)
+            assert s.section.mirror
+
+
+@needs_hydro
+def test_section_of_prismatic_twin(twin):
+    _, hull = twin
+    sec = hull.section_at(0.0, panel_size=0.25).section
+    assert sec.mirror and sec.surface_piercing
+
+
+# --------------------------------------------------------------------------
+# Examples: Table 4 and regeneration
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("ship", ["swath_cva", "swath1", "swath4"])
+def test_examples_match_table4(gen, ship):
+    rows = gen.compare(EXAMPLES / f"{ship}.toml")
+    assert len(rows) == 10
+    bad = [(label, ref, got) for label, _, ref, got, err in rows if abs(err) > 0.03]
+    assert not bad, f"{ship}: outside 3 % of Table 4: {bad}"
+
+
+@pytest.mark.parametrize("ship", ["swath_cva", "swath1", "swath4", "catamaran"])
+def test_example_files(gen, ship):
+    import tomllib
+
+    cfg = tomllib.loads((EXAMPLES / f"{ship}.toml").read_text())
+    for table in ("hull", "stations", "environment", "mass", "crossdeck", "reference"):
+        assert table in cfg
+    stl = EXAMPLES / cfg["hull"]["file"]
+    assert stl.stat().st_size < 3e6
+    assert stl.read_bytes()[:80].strip() is not None and len(stl.read_bytes()) == 84 + 50 * int.from_bytes(stl.read_bytes()[80:84], "little")
+    hull, _ = gen.load_config_hull(EXAMPLES / f"{ship}.toml")
+    assert hull.watertight and hull.twin and hull.asymmetry <= hull.symmetry_tol
+
+
+def test_wigley_catamaran_closed_form(gen):
+    hull, cfg = gen.load_config_hull(EXAMPLES / "catamaran.toml")
+    c = gen.CatamaranParams()
+    hs = hull.hydrostatics()
+    # y = (B/2)(1 - xi^2)(1 - zeta^2): block coefficient 4/9, waterplane coefficient 2/3
+    assert hs.volume == pytest.approx(2 * 4 / 9 * c.length * c.beam * c.draft, rel=2e-3)
+    assert hs.waterplane_area == pytest.approx(2 * 2 / 3 * c.length * c.beam, rel=2e-3)
+    assert hs.vcb == pytest.approx(-3 * c.draft / 8, rel=2e-3)  # int z(1 - z^2/T^2) / int (1 - z^2/T^2)
+    assert cfg["reference"]["displacement"] == pytest.approx(hs.displacement, rel=2e-3)
+    assert all(s.kind == "surface-piercing" for s in hull.stations(40))
+
+
+def test_reference_values_are_table4_in_si(gen):
+    import json
+    import tomllib
+
+    cfg = tomllib.loads((EXAMPLES / "swath4.toml").read_text())
+    ref = cfg["reference"]
+    assert ref["length_overall"] == pytest.approx(287.6 * 0.3048)
+    assert ref["displacement"] == pytest.approx(3960 * 1016.047)
+    assert ref["waterplane_area"] == pytest.approx(2700 * 0.3048**2)
+    shared = Path("/work/shared/data/table4.json")
+    if shared.is_file():  # the transcription the generator copies
+        ships = json.loads(shared.read_text())["ships"]
+        for key, name in (("swath_cva", "SWATH CVA"), ("swath1", "SWATH 1"), ("swath4", "SWATH 4")):
+            for k, val in ships[name].items():
+                alias = {"hull_separation_cl_to_cl": "hull_separation",
+                         "neutral_axis_height_above_waterline": "neutral_axis_height"}.get(k, k)
+                if alias in gen.TABLE4[key]:
+                    assert gen.TABLE4[key][alias] == val, (key, k)
+
+
+def test_examples_regenerate_identically(gen, tmp_path):
+    gen.generate(tmp_path)
+    for name in ("swath_cva", "swath1", "swath4", "catamaran"):
+        assert (tmp_path / f"{name}.stl").read_bytes() == (EXAMPLES / f"{name}.stl").read_bytes()
+        assert (tmp_path / f"{name}.toml").read_text() == (EXAMPLES / f"{name}.toml").read_text()
