@@ -64,8 +64,10 @@ watertight and nothing is counted twice.
 Mass and cross-deck data in the configs
 ---------------------------------------
 Total mass = displaced mass (the ``total_mass`` key is omitted); z_G = Table
-4's VCG above the waterline.  Table 4 gives no radii of gyration; assumed:
-roll 0.35 x overall beam (s + B_m), pitch 0.25 x L_oa, yaw 0.26 x L_oa.
+4's VCG above the waterline.  Table 4 gives no radii of gyration.  Roll is
+left to the mass model (its default split: 20 % of each section's mass in the
+struts, the cross-deck share set by z_G), which keeps z_G and the roll inertia
+consistent; pitch 0.25 x L_oa and yaw 0.26 x L_oa are assumed.
 """
 
 from __future__ import annotations
@@ -470,9 +472,9 @@ def _toml(tables: dict, header: str) -> str:
 
 
 def radii_of_gyration(length_overall: float, overall_beam: float) -> dict:
-    """Assumed radii of gyration (Table 4 has none), m."""
+    """Assumed pitch and yaw radii of gyration (Table 4 has none), m.  Roll
+    follows from the mass model's split (``overall_beam`` is unused)."""
     return dict(
-        radius_of_gyration_roll=0.35 * overall_beam,
         radius_of_gyration_pitch=0.25 * length_overall,
         radius_of_gyration_yaw=0.26 * length_overall,
     )
@@ -482,7 +484,7 @@ def swath_config(key: str, p: SwathParams) -> str:
     ref = table4_si(key)
     mass = {"#0": "total_mass (kg) omitted: defaults to the displaced mass",
             "z_g": ref["vcg_above_waterline"]}
-    mass["#1"] = "radii of gyration: Table 4 gives none; roll 0.35 x (s + B_m), pitch 0.25 L, yaw 0.26 L (assumed)"
+    mass["#1"] = "radii of gyration: Table 4 gives none; roll from the mass model's split, pitch 0.25 L, yaw 0.26 L (assumed)"
     mass.update(radii_of_gyration(ref["length_overall"], ref["hull_separation"] + ref["demihull_beam_max"]))
     refd = {"source": "DTNSRDC 77-0061 Table 4, converted to SI (1 ft = 0.3048 m, 1 LT = 1016.047 kg)"}
     for k in ("name", "model", "scale_ratio", "length_overall", "length_waterline", "draft",

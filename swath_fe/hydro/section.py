@@ -507,6 +507,34 @@ class Section:
             sets.append(_lid_panels(g0, g1, n, -2))
         return PanelSet.concat(sets)
 
+    def contour_segments(self) -> tuple[np.ndarray, np.ndarray]:
+        """Segments of the given contours, the whole section (with the mirror
+        images), oriented so their left normals point into the bodies.
+
+        The hydrostatic terms are integrated on these exact vertices rather
+        than on the panels, so the restoring forces and the section's
+        displaced area agree to rounding.
+
+        Returns
+        -------
+        start, end : (m, 2) float, m
+        """
+        a, b = [], []
+        for body in self.bodies:
+            v = body.vertices
+            if body.surface_piercing:
+                a.append(v[:-1])
+                b.append(v[1:])
+            else:
+                a.append(v)
+                b.append(np.roll(v, -1, axis=0))
+        a = np.concatenate(a)
+        b = np.concatenate(b)
+        if self.mirror:
+            flip = np.array([-1.0, 1.0])
+            a, b = np.concatenate([a, b * flip]), np.concatenate([b, a * flip])
+        return a, b
+
     # -- properties ----------------------------------------------------------
     @property
     def surface_piercing(self) -> bool:

@@ -110,6 +110,9 @@ class SectionSolution:
     rho, g : float
     options : dict
         Solver options used (irregular-frequency removal, gap damping, ...).
+    segments : (start, end) of (m, 2) float arrays, m
+        The section's own contour segments (whole section, normals into the
+        bodies), on which the hydrostatic terms are integrated.
     """
 
     omega: np.ndarray
@@ -126,6 +129,7 @@ class SectionSolution:
     rho: float
     g: float
     options: dict = field(default_factory=dict)
+    segments: tuple = ()
 
     @property
     def potential(self) -> np.ndarray:
@@ -554,6 +558,7 @@ def solve(
         panels=panels,
         rho=rho,
         g=g,
+        segments=section.contour_segments(),
         options={
             "formulation": formulation,
             "irregular_removal": bool(irregular_removal),

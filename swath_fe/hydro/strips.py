@@ -1,0 +1,158 @@
+"""Hydrodynamics of every station of a hull: the strip model's 2D solutions.
+
+Identical sections (a parallel mid-body) are solved once: sections are keyed
+by their rounded contour vertices.  Distinct sections can be solved in a
+process pool (``workers``), since each section is independent.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import logging
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .section import Section
+from .solver import SectionSolution, solve
+
+LOG = logging.getLogger(__name__)
+
+
+def section_key(section: Section) -> str:
+    """Content hash of a section's geometry and panelling controls."""
+    h = hashlib.sha1()
+    h.update(repr((section.mirror, section.n_panels, section.panel_size, section.grading, section.lid_panels)).encode())
+    for b in section.bodies:
+        h.update(np.round(b.vertices, 9).tobytes())
+    return h.hexdigest()
+
+
+@dataclass(frozen=True)
+class StripSolution:
+    """2D solutions at the wet stations of a hull.
+
+    Attributes
+    ----------
+    x : (n_st,) float, m
+        Station positions.
+    dx : (n_st,) float, m
+        Strip widths.
+    solutions : tuple of SectionSolution
+        One per station (the same object for identical sections).
+    omega : (n_omega,) float, rad/s
+    n_unique : int
+        Number of distinct sections actually solved.
+    options : dict
+        Solver options.
+    """
+
+    x: np.ndarray
+    dx: np.ndarray
+    solutions: tuple
+    omega: np.ndarray
+    n_unique: int
+    options: dict = field(default_factory=dict)
+
+    def stack(self, name: str) -> np.ndarray:
+        """Stack a per-section array attribute: (n_st, ...)."""
+        return np.stack([getattr(s, name) for s in self.solutions])
+
+
+def _solve_one(args):
+    section, omega, kw = args
+    return solve(section, omega, **kw)
+
+
+_BLAS_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def _single_thread_blas_env():
+    old = {k: os.environ.get(k) for k in _BLAS_VARS}
+    try:
+        for k in _BLAS_VARS:
+            os.environ[k] = "1"
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def solve_stations(
+    sections,
+    x,
+    dx,
+    omega,
+    *,
+    workers: int | None = None,
+    callback=None,
+    **solve_kw,
+) -> StripSolution:
+    """Solve the section problem at every station.
+
+    Parameters
+    ----------
+    sections : sequence of Section
+        One per wet station.
+    x, dx : (n_st,) float, m
+        Station positions and strip widths.
+    omega : (n_omega,) float, rad/s
+    workers : int, optional
+        Processes for distinct sections (default: the ``SWATH_FE_WORKERS``
+        environment variable, else the number of CPUs, at most 2 per 8
+        sections).  Results do not depend on it.
+    callback : callable, optional
+        ``callback(done, total)`` after each distinct section (progress bars).
+    **solve_kw
+        Passed to :func:`swath_fe.hydro.solve` (rho, g, gap_damping, ...).
+
+    Returns
+    -------
+    StripSolution
+    """
+    sections = list(sections)
+    x = np.asarray(x, dtype=float)
+    dx = np.asarray(dx, dtype=float)
+    if not (len(sections) == x.size == dx.size):
+        raise ValueError(f"solve_stations: {len(sections)} sections but {x.size} positions and {dx.size} widths")
+    if not sections:
+        raise ValueError("solve_stations: no wet station to solve")
+    omega = np.asarray(omega, dtype=float)
+    keys = [section_key(s) for s in sections]
+    unique: dict[str, int] = {}
+    for i, k in enumerate(keys):
+        unique.setdefault(k, i)
+    todo = list(unique.items())
+    if workers is None:
+        env = os.environ.get("SWATH_FE_WORKERS")
+        workers = int(env) if env else min(os.cpu_count() or 1, max(1, len(todo) // 8))
+    workers = max(1, int(workers))
+    results: dict[str, SectionSolution] = {}
+    if workers == 1 or len(todo) == 1:
+        for n, (k, i) in enumerate(todo):
+            results[k] = solve(sections[i], omega, **solve_kw)
+            if callback:
+                callback(n + 1, len(todo))
+    else:
+        # Spawned workers with single-threaded BLAS: forked children inherit
+        # the parent's BLAS thread pool, and several multi-threaded BLAS
+        # processes on two cores run several times slower than one.
+        with _single_thread_blas_env(), ProcessPoolExecutor(
+            max_workers=min(workers, len(todo)), mp_context=multiprocessing.get_context("spawn")
+        ) as pool:
+            futs = pool.map(_solve_one, [(sections[i], omega, solve_kw) for _, i in todo], chunksize=max(1, len(todo) // (4 * workers)))
+            for n, ((k, _), res) in enumerate(zip(todo, futs)):
+                results[k] = res
+                if callback:
+                    callback(n + 1, len(todo))
+    LOG.info("solved %d distinct sections for %d stations", len(todo), len(sections))
+    sols = tuple(results[k] for k in keys)
+    return StripSolution(x=x, dx=dx, solutions=sols, omega=omega, n_unique=len(todo), options=dict(solve_kw))

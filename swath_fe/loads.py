@@ -1,0 +1,330 @@
+"""Cross-structure loads by free-body cuts (theory.md section 4).
+
+For a cut C that splits a section into parts P (the port side: the part that
+holds the port demihull) and Q (the rest), the force and moment that Q
+exerts on P, about the cut point c, are
+
+    V_P = sum_{mass in P} m (a - g_b)  -  int_{wetted contour of P} p n dl,
+    M_P = the moments of the same about c: (y - y_c) f_z - (z - z_c) f_y,
+
+with a = -w^2 s the rigid-body acceleration, g_b the dynamic part of gravity
+in body axes (-g xi4 in y) and p the total linear pressure (incident,
+diffracted, radiated, and the hydrostatic change -rho g (xi3 + y xi4)).
+Computed from Q instead, the estimate of the same load is -V_Q; the two agree
+exactly when the motions solve the equations of :mod:`swath_fe.motions`, and
+their mean (V_P - V_Q) / 2 is the report's averaged (Ogilvie) form, which is
+what the results hold.
+
+Cuts (h: cross-deck neutral axis height):
+
+* ``crossdeck_midpoint``: y = 0, z = h.
+* ``deck(y)``: along the cross deck at y (0 < y < strut centreline), z = h;
+  ``crossdeck_strut_junction`` is the deck cut at the strut's inboard face.
+* ``strut(z)``: a horizontal cut through the port strut at height z, at the
+  strut centreline; ``strut_waterline`` is z = 0.
+
+Every load is split by source: ``incident`` (Froude-Krylov), ``diffracted``,
+and the sectional ``sway``, ``heave`` and ``roll`` motions (each with its
+inertia, gravity, radiation and hydrostatic parts).  In the strip model the
+sectional motions are the local ones, sway + x yaw, heave - x pitch, roll.
+
+Components: ``V2`` (horizontal force, the sideload), ``V3`` (vertical
+shear), ``M`` (transverse, splitting, bending moment), per unit wave
+amplitude; per unit length for each station and integrated over the length.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .motions import Motions, hydrostatic_elements, mode_shapes_2d
+
+LOG = logging.getLogger(__name__)
+
+SOURCES = ("incident", "diffracted", "sway", "heave", "roll")
+COMPONENTS = ("V2", "V3", "M")
+STANDARD_CUTS = ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline")
+
+
+@dataclass(frozen=True)
+class Cut:
+    """A cut through the section.
+
+    Attributes
+    ----------
+    name : str
+    kind : {'midpoint', 'deck', 'strut', 'junction'}
+    value : float
+        y of a deck cut, z of a strut cut (m); ignored for 'midpoint' and
+        'junction' (the strut's inboard waterline face at each station).
+    """
+
+    name: str
+    kind: str
+    value: float = 0.0
+
+    @staticmethod
+    def standard(junction_y: float | None = None):
+        """The three report locations.  ``junction_y``: the deck cut at the
+        strut's inboard face, m; one value for every station so that the
+        integrated loads balance (default: each station's own face)."""
+        j = Cut("crossdeck_strut_junction", "junction") if junction_y is None else \
+            Cut("crossdeck_strut_junction", "deck", float(junction_y))
+        return (Cut("crossdeck_midpoint", "midpoint"), j, Cut("strut_waterline", "strut", 0.0))
+
+    @staticmethod
+    def along_deck(y):
+        return tuple(Cut(f"deck_y={v:.6g}", "deck", float(v)) for v in np.atleast_1d(y))
+
+    @staticmethod
+    def along_strut(z):
+        return tuple(Cut(f"strut_z={v:.6g}", "strut", float(v)) for v in np.atleast_1d(z))
+
+
+def _gen_about(pos, f, c):
+    """(n, 3): (f_y, f_z, (y - y_c) f_z - (z - z_c) f_y)."""
+    return np.stack([f[..., 0], f[..., 1], (pos[..., 0] - c[0]) * f[..., 1] - (pos[..., 1] - c[1]) * f[..., 0]], axis=-1)
+
+
+class _SectionCut:
+    """Unit loads on part P of one section for one cut (frequency-free parts).
+
+    Holds per-panel generalized weights of the dynamic pressure on P, the
+    hydrostatic unit loads, and the mass unit loads, each about the cut
+    point, for both P and its complement Q.
+    """
+
+    def __init__(self, sol, sm, cut: Cut, rho: float, g: float):
+        pan = sol.panels
+        port = pan.positive_side
+        y_inner = self._inner_face(pan)
+        y_s = sm.strut_y if sm.strut > 0 else sm.hull_centre[0]
+        if cut.kind == "midpoint":
+            c = (0.0, sm.h)
+            ycut, zcut = 0.0, None
+        elif cut.kind in ("deck", "junction"):
+            yv = y_inner if cut.kind == "junction" else cut.value
+            c = (yv, sm.h)
+            ycut, zcut = yv, None
+        elif cut.kind == "strut":
+            c = (y_s, cut.value)
+            ycut, zcut = None, cut.value
+        else:
+            raise ValueError(f"unknown cut kind {cut.kind!r} (cut {cut.name!r})")
+        self.c = c
+        # -- mass elements, with line masses split at the cut --------------
+        y, z, m, kind = sm.split_elements(y_cut=ycut if cut.kind != "midpoint" else None, z_cut=zcut)
+        if cut.kind == "midpoint":
+            inP = y > 0
+        elif cut.kind in ("deck", "junction"):
+            # P: port demihull, its strut and the deck outboard of the cut.
+            inP = np.where(kind == 2, y > ycut, y > 0)
+        else:
+            # P: the port main hull and the port strut below the cut.
+            inP = (y > 0) & ((kind == 0) | ((kind == 1) & (z < zcut)))
+        self.mass = (y, z, m, inP)
+        # -- dynamic pressure: per-panel generalized weights on P and Q ----
+        nL = pan.normals * pan.lengths[:, None]
+        pos = pan.midpoints
+        W = _gen_about(pos, nL, c)
+        fracP = port.astype(float)
+        if cut.kind == "strut" and zcut < 0:
+            fracP, W, Wq = self._split_panels(pan, port, zcut, c)
+        else:
+            Wq = W * (1 - fracP)[:, None]
+            W = W * fracP[:, None]
+        self.WP, self.WQ = W, Wq
+        # -- hydrostatic pressure on the contour (two Gauss points per
+        # segment, segments split at a strut cut) ----------------------------
+        sa, sb = sol.segments
+        if cut.kind == "strut" and zcut < 0:
+            cross = (sa[:, 0] > 0) & ((sa[:, 1] - zcut) * (sb[:, 1] - zcut) < 0)
+            t = (zcut - sa[cross, 1]) / (sb[cross, 1] - sa[cross, 1])
+            pm = sa[cross] + t[:, None] * (sb[cross] - sa[cross])
+            sa = np.concatenate([sa[~cross], sa[cross], pm])
+            sb = np.concatenate([sb[~cross], pm, sb[cross]])
+        hs_pos, hs_w = hydrostatic_elements((sa, sb))
+        if cut.kind == "strut" and zcut < 0:
+            inPh = (hs_pos[:, 0] > 0) & (hs_pos[:, 1] < zcut)
+        else:
+            inPh = hs_pos[:, 0] > 0
+        gen = _gen_about(hs_pos, hs_w, c)
+        # unit hydrostatic pressures: heave -rho g, roll -rho g y
+        unit = np.stack([np.zeros(len(hs_pos)), -rho * g * np.ones(len(hs_pos)), -rho * g * hs_pos[:, 0]], axis=1)
+        self.HP = np.einsum("nk,nc->kc", unit * inPh[:, None], gen)  # (3 modes, 3 comps)
+        self.HQ = np.einsum("nk,nc->kc", unit * (~inPh)[:, None], gen)
+        # -- mass unit loads -------------------------------------------------
+        e = mode_shapes_2d(y, z)  # (n, 3 modes, 2)
+        gen_e = _gen_about(np.stack([y, z], axis=-1)[:, None, :], e, c)  # (n, 3 modes, 3 comps)
+        self.IP = np.einsum("n,nkc->kc", m * inP, gen_e)
+        self.IQ = np.einsum("n,nkc->kc", m * ~inP, gen_e)
+        # gravity in body axes per unit roll: -m g_b = (m g, 0)
+        fg = np.stack([g * m, np.zeros_like(m)], axis=-1)
+        gen_g = _gen_about(np.stack([y, z], axis=-1), fg, c)
+        self.GP = np.zeros((3, 3))
+        self.GQ = np.zeros((3, 3))
+        self.GP[2] = (gen_g * inP[:, None]).sum(axis=0)
+        self.GQ[2] = (gen_g * ~inP[:, None]).sum(axis=0)
+
+    @staticmethod
+    def _inner_face(pan):
+        port = pan.positive_side
+        ends = np.concatenate([pan.start[port], pan.end[port]])
+        on_wl = np.abs(ends[:, 1]) < 1e-9
+        if on_wl.any():
+            return float(ends[on_wl, 0].min())
+        return float(ends[:, 0].min())
+
+    @staticmethod
+    def _split_panels(pan, port, zcut, c):
+        """Per-panel weights on P (below zcut, port side) and Q, splitting the
+        panels that cross the cut; the pieces' force points are shifted like
+        the panel's collocation point so P + Q is exactly the whole panel."""
+        a, b = pan.start, pan.end
+        nL = pan.normals * pan.lengths[:, None]
+        W = _gen_about(pan.midpoints, nL, c)
+        frac = np.zeros(pan.n)
+        WP = np.zeros_like(W)
+        WQ = W.copy()
+        for k in np.nonzero(port)[0]:
+            za, zb = a[k, 1], b[k, 1]
+            if max(za, zb) <= zcut:
+                frac[k] = 1.0
+                WP[k], WQ[k] = W[k], 0.0
+            elif min(za, zb) < zcut:
+                t = (zcut - za) / (zb - za)
+                pm = a[k] + t * (b[k] - a[k])
+                shift = pan.midpoints[k] - 0.5 * (a[k] + b[k])
+                below, above = ((a[k], pm), (pm, b[k])) if za < zcut else ((pm, b[k]), (a[k], pm))
+                for (sa, sb), tgt in ((below, "P"), (above, "Q")):
+                    f = np.hypot(*(sb - sa)) / pan.lengths[k]
+                    w = _gen_about((0.5 * (sa + sb) + shift)[None], (f * nL[k])[None], c)[0]
+                    if tgt == "P":
+                        WP[k] = w
+                    else:
+                        WQ[k] = w
+                frac[k] = np.hypot(*(below[1] - below[0])) / pan.lengths[k]
+        return frac, WP, WQ
+
+    def unit_loads(self, sol, side: str):
+        """(n_omega, 5 sources, 3 comps) complex loads on P per unit source
+        amplitude (wave amplitude for incident/diffracted, motion for modes).
+
+        ``side`` 'P' gives V_P; 'Q' gives the force P exerts on Q from Q's
+        free body (so the estimate of the load on P is its negative).
+        """
+        W, H, I, G = (self.WP, self.HP, self.IP, self.GP) if side == "P" else (self.WQ, self.HQ, self.IQ, self.GQ)
+        w2 = (sol.omega**2)[:, None, None]
+        p = sol.pressure  # (n_omega, 5, n_panels)
+        out = -np.einsum("wkp,pc->wkc", p, W)
+        out[:, 2:5, :] += -w2 * I[None] + G[None] - H[None]
+        return out
+
+
+@dataclass(frozen=True)
+class CutLoads:
+    """Section loads at cuts, per unit wave amplitude.
+
+    Attributes
+    ----------
+    omega : (n_omega,) float, rad/s
+    cuts : tuple of Cut
+    x : (n_st,) float, m
+        Station positions (a single 0.0 for the 2D model).
+    per_length : (n_cut, n_st, n_omega, 5, 3) complex
+        Averaged loads per unit length by source (:data:`SOURCES`) and
+        component (:data:`COMPONENTS`): N/m for V2, V3 and N m/m for M.
+    integrated : (n_cut, n_omega, 5, 3) complex
+        Integrated over the length (strip model) or times the equivalent
+        length (2D model): N and N m.
+    from_p, from_q : (n_cut, n_omega, 3) complex
+        The integrated total computed from the P and the Q free bodies.
+    model : str
+    length : float, m
+    """
+
+    omega: np.ndarray
+    cuts: tuple
+    x: np.ndarray
+    per_length: np.ndarray
+    integrated: np.ndarray
+    from_p: np.ndarray
+    from_q: np.ndarray
+    model: str
+    length: float
+    notes: tuple = field(default_factory=tuple)
+
+    def index(self, cut: str) -> int:
+        names = [c.name for c in self.cuts]
+        if cut not in names:
+            raise ValueError(f"no cut named {cut!r}; the cuts are {names}")
+        return names.index(cut)
+
+    def total(self, cut: str, component: str) -> np.ndarray:
+        """(n_omega,) complex: integrated total of one component at one cut."""
+        return self.integrated[self.index(cut), :, :, COMPONENTS.index(component)].sum(axis=1)
+
+    def by_source(self, cut: str, component: str) -> dict:
+        """{source: (n_omega,) complex} integrated contributions."""
+        k = COMPONENTS.index(component)
+        i = self.index(cut)
+        return {s: self.integrated[i, :, j, k] for j, s in enumerate(SOURCES)}
+
+
+def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None, length=None) -> CutLoads:
+    """Loads at cuts for every station.
+
+    Parameters
+    ----------
+    solutions : sequence of SectionSolution
+        One per station (a single one for the 2D model).
+    masses : sequence of SectionMass
+        The same stations' mass per unit length.
+    motions : Motions
+        From :func:`swath_fe.motions.solve_2d` (one station) or
+        :func:`swath_fe.motions.solve_strip`.
+    x, dx : (n_st,) float, m
+        Station positions and strip widths (strip model).
+    cuts : sequence of Cut, default :meth:`Cut.standard`
+    length : float, m
+        For the 2D model: the equivalent length that scales to ship loads.
+
+    Returns
+    -------
+    CutLoads
+    """
+    solutions = list(solutions)
+    masses = list(masses)
+    cuts = tuple(cuts) if cuts is not None else Cut.standard()
+    if len(solutions) != len(masses):
+        raise ValueError(f"cut_loads: {len(solutions)} sections but {len(masses)} section masses")
+    two_d = motions.model == "2d"
+    if two_d:
+        xs = np.zeros(1)
+        dxs = np.array([motions.length if length is None else float(length)])
+    else:
+        xs = np.asarray(x, dtype=float)
+        dxs = np.asarray(dx, dtype=float)
+    nw = motions.omega.size
+    ncut, nst = len(cuts), len(solutions)
+    per = np.zeros((ncut, nst, nw, 5, 3), dtype=complex)
+    fp = np.zeros((ncut, nw, 3), dtype=complex)
+    fq = np.zeros((ncut, nw, 3), dtype=complex)
+    for s, (sol, sm) in enumerate(zip(solutions, masses)):
+        if not np.array_equal(sol.omega, motions.omega):
+            raise ValueError("cut_loads: section solutions and motions are on different frequency grids")
+        eta = motions.local_2d(xs[s])  # (n_omega, 3)
+        amp = np.concatenate([np.ones((nw, 2), dtype=complex), eta], axis=1)  # (n_omega, 5)
+        for ci, cut in enumerate(cuts):
+            sc = _SectionCut(sol, sm, cut, sol.rho, sol.g)
+            uP = sc.unit_loads(sol, "P") * amp[:, :, None]
+            uQ = -sc.unit_loads(sol, "Q") * amp[:, :, None]
+            per[ci, s] = 0.5 * (uP + uQ)
+            fp[ci] += dxs[s] * uP.sum(axis=1)
+            fq[ci] += dxs[s] * uQ.sum(axis=1)
+    integ = np.tensordot(dxs, per, axes=(0, 1))  # (n_cut, n_omega, 5, 3)
+    return CutLoads(omega=motions.omega, cuts=cuts, x=xs, per_length=per, integrated=integ, from_p=fp, from_q=fq,
+                    model=motions.model, length=float(np.sum(dxs)))
