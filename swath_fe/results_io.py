@@ -1,0 +1,125 @@
+"""The HDF5 results file of an analysis (motions, loads, statistics).
+
+Layout (complex arrays use h5py's compound {r, i}; every group carries the
+time convention, the phase reference and units as attributes)::
+
+    /                       attrs: software, convention, phase_reference, units, source
+    /frequencies            omega (n,) rad/s, wavelength (n,) m, lambda_over_bm (n,)
+    /hydrostatics           attrs: volume, displacement, lcb, vcb, waterplane_area, gm_t, gm_l, ...
+    /mass                   attrs: total_mass, x_g, z_g, strut_fraction, deck_fraction; inertia_cg (3,)
+    /motions/strip, /motions/2d
+                            rao (n, n_modes) complex; attrs modes, natural_periods_* (s), length
+    /loads/strip, /loads/2d integrated (n_cut, n, 5, 3) complex; attrs cuts, sources, components
+    /loads/strip/per_length (n_cut, n_station, n, 5, 3) complex; x (n_station,) m
+    /resonances             omega, q_factor, wavelength (m,), pole (m,) complex, symmetry (m,) str
+    /statistics/<sea state> significant_amplitude, tz, mpm (n_cut, 3); attrs cuts, components
+
+Written atomically (temporary file, then rename).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from . import __version__
+from ._io import atomic_path
+from .loads import COMPONENTS, SOURCES
+
+CONVENTION = "x(t) = Re[X exp(-i omega t)]"
+PHASE_REFERENCE = "wave crest at y = 0 (incident wave eta = A cos(K y - omega t)), per unit wave amplitude A = 1 m"
+
+
+def write_results_hdf5(analysis, path, *, statistics=None, source: str = "") -> Path:
+    """Write an Analysis (and optionally its load statistics) to HDF5.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    path : path-like
+    statistics : dict, optional
+        From :func:`swath_fe.statistics.load_statistics`.
+    source : str
+        The config the run came from (stored as an attribute).
+
+    Returns
+    -------
+    Path
+    """
+    path = Path(path)
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
+        f.attrs.update(software=f"swath-fe {__version__}", convention=CONVENTION, phase_reference=PHASE_REFERENCE,
+                       units="SI: N, N m, m, rad, s", source=str(source))
+        fr = f.create_group("frequencies")
+        fr["omega"] = analysis.omega
+        fr["wavelength"] = analysis.wavelength
+        fr["lambda_over_bm"] = analysis.lambda_over_bm
+        fr.attrs["b_m"] = analysis.b_m
+        hy = f.create_group("hydrostatics")
+        for k, v in vars(analysis.hydrostatics).items():
+            if isinstance(v, (int, float, bool, np.floating)) or v is None:
+                hy.attrs[k] = np.nan if v is None else v
+        ms = f.create_group("mass")
+        m = analysis.mass
+        ms.attrs.update(total_mass=m.total_mass, x_g=m.x_g, z_g=m.z_g, strut_fraction=m.strut_fraction,
+                        deck_fraction=m.deck_fraction, displacement=m.displacement)
+        ms["inertia_cg"] = m.inertia_cg
+        ms["mass_matrix"] = m.mass_matrix()
+        for name, mot in (("strip", analysis.motions), ("2d", analysis.motions_2d)):
+            g = f.create_group(f"motions/{name}")
+            g["rao"] = mot.rao
+            g["added_mass"] = mot.added_mass
+            g["damping"] = mot.damping
+            g["excitation"] = mot.excitation
+            g["restoring"] = mot.restoring
+            g.attrs["modes"] = list(mot.modes)
+            g.attrs["length"] = mot.length
+            g.attrs["units"] = "rao: m/m for sway, heave; rad/m for roll, pitch, yaw"
+            for k, v in mot.natural_periods.items():
+                g.attrs[f"natural_period_{k}"] = v
+        for name, ld in (("strip", analysis.loads), ("2d", analysis.loads_2d)):
+            g = f.create_group(f"loads/{name}")
+            g["integrated"] = ld.integrated
+            g.attrs["cuts"] = [c.name for c in ld.cuts]
+            g.attrs["cut_definitions"] = json.dumps([{"name": c.name, "kind": c.kind, "value": c.value} for c in ld.cuts])
+            g.attrs["sources"] = list(SOURCES)
+            g.attrs["components"] = list(COMPONENTS)
+            g.attrs["units"] = "V2, V3: N; M: N m (per unit wave amplitude)"
+            if name == "strip":
+                g["per_length"] = ld.per_length
+                g["x"] = ld.x
+        r = f.create_group("resonances")
+        res = analysis.resonances
+        r["omega"] = np.array([x.omega for x in res], dtype=float)
+        r["q_factor"] = np.array([x.q_factor for x in res], dtype=float)
+        r["wavelength"] = np.array([x.wavelength for x in res], dtype=float)
+        r["pole"] = np.array([x.pole for x in res], dtype=complex)
+        r["symmetry"] = np.array([x.symmetry for x in res], dtype=h5py.string_dtype())
+        if statistics:
+            st = f.create_group("statistics")
+            for label, per in statistics.items():
+                g = st.create_group(label.replace("/", "_"))
+                cuts = list(per)
+                for q in ("significant_amplitude", "tz", "mpm", "m0"):
+                    g[q] = np.array([[getattr(per[c][k], q) if getattr(per[c][k], q) is not None else np.nan
+                                      for k in COMPONENTS] for c in cuts], dtype=float)
+                g.attrs["cuts"] = cuts
+                g.attrs["components"] = list(COMPONENTS)
+    return path
+
+
+def read_results_hdf5(path) -> dict:
+    """Read a results file back into nested dicts of numpy arrays and attributes."""
+    out: dict = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                out[name] = obj[()]
+            else:
+                out[name + "@attrs"] = dict(obj.attrs)
+        f.visititems(visit)
+        out["@attrs"] = dict(f.attrs)
+    return out

@@ -1,0 +1,127 @@
+"""The strip pipeline on a hull mesh: adaptive frequency grid, statistics,
+results file, and the consistency of the 2D and strip models.
+
+The hull is the prismatic twin of tests/helpers_geometry.py (per side a
+circular cylinder plus a rectangular strut), so its strip model must equal
+the report's 2D model times the length, and it has the twin section's
+near-trapped gap resonances.
+"""
+
+import numpy as np
+import pytest
+
+from helpers_geometry import PrismaticTwin
+from swath_fe.analysis import AnalysisSettings, analyse
+from swath_fe.geometry import Hull
+from swath_fe.mass import MassConfig
+from swath_fe.results_io import read_results_hdf5, write_results_hdf5
+from swath_fe.spectra import PiersonMoskowitz, response_statistics
+from swath_fe.statistics import SeaState, fit_pole_terms, load_statistics
+
+TWIN = PrismaticTwin(length=40.0, yc=6.0, zc=-4.0, radius=1.5, width=0.8, top=4.0, n_arc=120)
+H_DECK = 3.0
+
+
+@pytest.fixture(scope="module")
+def hull():
+    v, f = TWIN.mesh()
+    return Hull.from_mesh(v, f, source="prismatic twin")
+
+
+def settings(**kw):
+    base = dict(neutral_axis_height=H_DECK, n_stations=4, n_panels=40, n_frequencies=40,
+                lambda_over_bm=(2.0, 40.0), workers=1)
+    base.update(kw)
+    return AnalysisSettings(**base)
+
+
+MASS = MassConfig(z_g=-1.0)
+
+
+@pytest.fixture(scope="module")
+def adaptive(hull):
+    return analyse(hull, settings(), MASS)
+
+
+def test_prismatic_hull_strip_equals_2d_times_length(adaptive):
+    a = adaptive
+    assert a.strips.n_unique == 1
+    assert np.max(np.abs(a.motions.rao[:, :3] - a.motions_2d.rao)) < 1e-8 * np.abs(a.motions_2d.rao).max()
+    rel = np.abs(a.loads.integrated - a.loads_2d.integrated).max() / np.abs(a.loads_2d.integrated).max()
+    assert rel < 1e-8
+    assert a.loads_2d.length == pytest.approx(TWIN.length, rel=1e-3)  # equivalent length = V / A
+
+
+def test_integrated_cut_loads_balance(adaptive):
+    L = adaptive.loads
+    assert np.max(np.abs(L.from_p - L.from_q)) < 1e-6 * np.abs(L.from_p).max()
+
+
+def test_adaptive_grid_resolves_the_gap_resonance_and_the_diffraction_peak(hull, adaptive):
+    a = adaptive
+    # The representative section's near-trapped resonances were found and
+    # points placed across them.
+    sharp = [r for r in a.resonances if r.q_factor > 100 and a.omega.min() < r.omega < a.omega.max()]
+    assert sharp, "expected a near-trapped gap resonance in the band"
+    for r in sharp:
+        assert np.sum(np.abs(a.omega - r.omega) <= 2.5 * r.half_width) >= 4
+    # The broad diffraction peak of the midpoint moment: its location on the
+    # adaptive grid agrees with a dense fixed grid within 1 %, and its height
+    # within 1 %, away from the resonances.
+    dense = analyse(hull, settings(adapt=False, n_frequencies=400), MASS)
+
+    def diffraction_peak(an):
+        M = np.abs(an.loads.total("crossdeck_midpoint", "M"))
+        keep = np.ones(an.omega.size, dtype=bool)
+        for r in an.resonances or a.resonances:
+            keep &= np.abs(an.omega - r.omega) > 0.03 * r.omega
+        i = np.argmax(np.where(keep, M, 0.0))
+        # parabolic vertex through the three samples around the maximum
+        if 0 < i < an.omega.size - 1:
+            x, y = an.omega[i - 1:i + 2], M[i - 1:i + 2]
+            c = np.polyfit(x, y, 2)
+            w = -c[1] / (2 * c[0])
+            return w, np.polyval(c, w)
+        return an.omega[i], M[i]
+
+    w_a, m_a = diffraction_peak(a)
+    w_d, m_d = diffraction_peak(dense)
+    assert abs(w_a - w_d) < 0.01 * w_d
+    assert abs(m_a - m_d) < 0.01 * m_d
+
+
+def test_statistics_treat_the_resonance_analytically(adaptive):
+    a = adaptive
+    r = max((x for x in a.resonances if a.omega.min() < x.omega < a.omega.max()), key=lambda x: x.q_factor)
+    H = a.loads.total("crossdeck_midpoint", "V2")
+    poles = fit_pole_terms(a.omega, H, [r])
+    assert len(poles) == 1
+    spec = PiersonMoskowitz(2.0 * 9.81 / r.omega**2 / 0.16)  # peak near the resonance
+    with_pole = response_statistics(a.omega, H, spec, resonances=poles).m0
+    # Remove the samples across the resonance: the analytic pole term keeps m0.
+    keep = np.abs(a.omega - r.omega) > 2.5 * r.half_width
+    coarse = response_statistics(a.omega[keep], H[keep], spec, resonances=poles).m0
+    assert coarse == pytest.approx(with_pole, rel=0.02)
+    st = load_statistics(a, [SeaState("pierson-moskowitz", 3.0)])
+    s = st["pierson-moskowitz Hs=3 m"]["crossdeck_midpoint"]["M"]
+    assert s.significant_amplitude == pytest.approx(2 * np.sqrt(s.m0))
+    assert s.mpm > s.significant_amplitude
+
+
+def test_results_file_round_trip(adaptive, tmp_path):
+    a = adaptive
+    st = load_statistics(a, [SeaState("pierson-moskowitz", 3.0)])
+    p = write_results_hdf5(a, tmp_path / "results.h5", statistics=st, source="test")
+    data = read_results_hdf5(p)
+    assert np.array_equal(data["motions/strip/rao"], a.motions.rao)
+    assert data["motions/strip/rao"].dtype == np.complex128
+    assert np.array_equal(data["loads/strip/integrated"], a.loads.integrated)
+    assert data["@attrs"]["convention"] == "x(t) = Re[X exp(-i omega t)]"
+    assert "wave crest at y = 0" in data["@attrs"]["phase_reference"]
+    assert data["statistics/pierson-moskowitz Hs=3 m/significant_amplitude"].shape == (3, 3)
+    assert list(tmp_path.iterdir()) == [p]  # atomic: no temporary left behind
+
+
+def test_unstable_hull_is_rejected(hull):
+    with pytest.raises(ValueError, match=r"GM_T = -?[0-9.]+ m is not positive .*mass\.z_g = 9"):
+        analyse(hull, settings(adapt=False), MassConfig(z_g=9.0))
