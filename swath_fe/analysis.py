@@ -6,7 +6,7 @@ documented bundle that the statistics, the figures, the load cases and the
 command line read.
 
 Frequency grid.  The default grid is uniform in log wavelength over
-lambda / B_m = 2 .. 60 (B_m: maximum beam of one demihull section, the
+lambda / B_m = 2 .. 100 (B_m: maximum beam of one demihull section, the
 report's abscissa), then adapted: the near-trapped gap resonances of the
 representative (largest) section are located with
 :func:`swath_fe.hydro.resonance.find_resonances` and each gets points across
