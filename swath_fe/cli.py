@@ -1,0 +1,617 @@
+"""The ``swath-fe`` command line.
+
+Subcommands::
+
+    swath-fe run CONFIG [--out DIR] [--workers N] [--no-adapt] [--quiet]
+    swath-fe validate CONFIG
+    swath-fe sections HULL [--n N] [--out PNG] [--units U] [--scale S] [--translate X Y Z] [--draft T]
+    swath-fe plugins
+
+``run`` drives the pipeline of one config: hull -> stations -> section
+hydrodynamics -> motions -> cut loads -> short-term statistics, then the
+load-case stage (:func:`load_case_stage`), and writes ``DIR/summary.json``
+(schema: ``schemas/summary.schema.json``; built by :func:`build_summary`).
+
+Errors are one line ``swath-fe: error: <message>`` on stderr.  Exit status:
+0 success; 2 the command line or an input (config, hull file) is wrong;
+1 the run failed once its inputs were accepted (including ValueError raised by
+the library about the hull's physics, e.g. an unstable hull); 130 interrupted.
+``--verbose`` logs at INFO level and re-raises errors with their traceback.
+
+Only this module prints; the library reports through exceptions and logging.
+Everything runs under :func:`main`, so the ``spawn`` workers of the section
+solver can import this module safely.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import hashlib
+import json
+import logging
+import math
+import sys
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from swath_fe import __version__
+
+LOG = logging.getLogger(__name__)
+
+PROG = "swath-fe"
+SUMMARY_NAME = "summary.json"
+SUMMARY_VERSION = 1
+SUMMARY_SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "summary.schema.json"
+LOCATIONS = ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline")
+COMPONENTS = ("V2", "V3", "M")
+EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class UsageError(Exception):
+    """The command line or an input file is wrong (exit status 2)."""
+
+
+# --------------------------------------------------------------------------
+# Pipeline pieces (no printing)
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LoadCaseStageResult:
+    """What the load-case stage hands to the summary.
+
+    Attributes
+    ----------
+    computed : bool
+        Whether load cases were built (and exported).
+    equilibrium_residuals : tuple of dict
+        One per case: ``{"case": name, **Equilibrium.to_dict()}``.
+    manifest : pathlib.Path or None
+        The exporters' manifest.json.
+    """
+
+    computed: bool = False
+    equilibrium_residuals: tuple = ()
+    manifest: Path | None = None
+
+
+def load_case_stage(analysis, config, out_dir: Path) -> LoadCaseStageResult:
+    """The load-case stage: design waves -> load cases on the FE mesh -> exporters.
+
+    This is where the run builds a :class:`swath_fe.loadcases.LoadCaseSet` from
+    ``analysis`` and writes ``config.data["output"]["formats"]`` with
+    :func:`swath_fe.exporters.export`.  The stage is not part of this version of
+    the pipeline: it builds nothing, writes nothing and says so
+    (``computed=False``), and the summary records no residual and no manifest.
+
+    Parameters
+    ----------
+    analysis : swath_fe.analysis.Analysis
+    config : swath_fe.config.Config
+    out_dir : pathlib.Path
+
+    Returns
+    -------
+    LoadCaseStageResult
+    """
+    return LoadCaseStageResult()
+
+
+def _finite_or_none(v) -> float | None:
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def _sha256_file(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], list[dict]]:
+    """Peaks of the integrated loads and their short-term statistics.
+
+    The gap resonances of the analysis enter the statistics as pole terms
+    fitted to the adaptive grid's samples (:func:`swath_fe.statistics.fit_pole_terms`),
+    integrated in closed form by :func:`swath_fe.spectra.response_statistics`.
+
+    Parameters
+    ----------
+    analysis : swath_fe.analysis.Analysis
+    sea_states : sequence of swath_fe.config.SeaState
+
+    Returns
+    -------
+    loads : dict
+        ``loads[location][component]`` as in ``schemas/summary.schema.json``.
+    sea_state_rows : list of dict
+        The sea states with their wave Tz and the energy fraction outside the grid.
+    notes : list of str
+    failures : list of dict
+        Statistics that could not be computed (recorded, not raised).
+    """
+    from swath_fe import spectra
+    from swath_fe.statistics import fit_pole_terms
+
+    omega = np.asarray(analysis.omega, dtype=float)
+    lob = np.asarray(analysis.lambda_over_bm, dtype=float)
+    wavelength = np.asarray(analysis.wavelength, dtype=float)
+    notes: list[str] = []
+    failures: list[dict] = []
+    rows = []
+    for ss in sea_states:
+        outside = float(ss.spectrum.energy_fraction_outside(omega[0], omega[-1]))
+        if outside > spectra.ENERGY_OUTSIDE_TOLERANCE:
+            notes.append(
+                f"sea state {ss.name!r}: {outside:.1%} of the wave energy lies outside the frequency grid "
+                f"[{omega[0]:.4g}, {omega[-1]:.4g}] rad/s; its response statistics are truncated to the grid"
+            )
+        row = {"name": ss.name, "spectrum": ss.parameters["spectrum"], "hs": float(ss.spectrum.hs),
+               "tp": float(ss.spectrum.tp), "tz": float(ss.spectrum.tz),
+               "duration_hours": float(ss.parameters["duration_hours"]), "energy_outside_grid": min(1.0, outside)}
+        if "gamma" in ss.parameters:
+            row["gamma"] = float(ss.parameters["gamma"])
+        rows.append(row)
+    loads: dict = {}
+    for loc in LOCATIONS:
+        loads[loc] = {}
+        for comp in COMPONENTS:
+            H = np.asarray(analysis.loads.total(loc, comp))
+            mag = np.abs(H)
+            k = int(np.argmax(mag))
+            poles = fit_pole_terms(omega, H, analysis.resonances)
+            stats = []
+            for ss in sea_states:
+                entry = {"sea_state": ss.name, "significant_amplitude": None, "mpm": None, "tz": None}
+                try:
+                    with warnings.catch_warnings():
+                        # Reported once per sea state above, with its fraction.
+                        warnings.simplefilter("ignore", spectra.SpectralGridWarning)
+                        st = spectra.response_statistics(omega, H, ss.spectrum, resonances=poles,
+                                                        duration=ss.duration)
+                    entry.update(significant_amplitude=_finite_or_none(st.significant_amplitude),
+                                 mpm=None if st.mpm is None else _finite_or_none(st.mpm),
+                                 tz=_finite_or_none(st.tz))
+                except ValueError as exc:
+                    failures.append({"stage": "statistics", "what": f"{loc}.{comp} in {ss.name!r}", "error": str(exc)})
+                stats.append(entry)
+            loads[loc][comp] = {
+                "peak": float(mag[k]),
+                "omega_peak": float(omega[k]),
+                "lambda_over_bm_peak": float(lob[k]),
+                "wavelength_peak": float(wavelength[k]),
+                "statistics": stats,
+            }
+    return loads, rows, notes, failures
+
+
+def build_summary(analysis, config, *, sea_states, load_cases: LoadCaseStageResult, out_dir: Path,
+                  overrides: dict | None = None) -> dict:
+    """The ``summary.json`` document (see ``schemas/summary.schema.json``).
+
+    Parameters
+    ----------
+    analysis : swath_fe.analysis.Analysis
+    config : swath_fe.config.Config
+    sea_states : sequence of swath_fe.config.SeaState
+    load_cases : LoadCaseStageResult
+    out_dir : pathlib.Path
+        Directory of the summary (the manifest path is made relative to it).
+    overrides : dict, optional
+        Command-line options that changed the settings.
+
+    Returns
+    -------
+    dict
+        Plain JSON values (no NaN).
+    """
+    from swath_fe.loadcases import PHASE_REFERENCE, TIME_CONVENTION
+
+    loads, rows, stat_notes, failures = load_statistics(analysis, sea_states)
+    hydro, ship = analysis.hydrostatics, analysis.mass
+    nat = analysis.motions.natural_periods
+    omega = np.asarray(analysis.omega)
+    lob = np.asarray(analysis.lambda_over_bm)
+    manifest = None
+    if load_cases.manifest is not None:
+        manifest = Path(load_cases.manifest).resolve().relative_to(Path(out_dir).resolve()).as_posix()
+    doc = {
+        "summary_version": SUMMARY_VERSION,
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "software": {"name": PROG, "version": __version__},
+        "inputs": {
+            "config": str(config.path),
+            "config_sha256": config.sha256,
+            "hull_file": str(config.hull_file),
+            "hull_sha256": _sha256_file(config.hull_file),
+            "overrides": dict(overrides or {}),
+            "reference": config.section("reference"),
+            "generator": config.section("generator"),
+        },
+        "conventions": {
+            "time": TIME_CONVENTION,
+            "phase_reference": PHASE_REFERENCE,
+            "axes": "x forward, y to port, z up; origin on the calm waterline at the centreplane",
+            "heading": "beam seas, deep water",
+            "loads": "strip model, integrated over the length, per unit wave amplitude; force and moment that the "
+                     "starboard part exerts on the port part, averaged over the two free bodies",
+            "significant_amplitude": "2 sqrt(m0) of the response spectrum |H|^2 S(omega)",
+        },
+        "units": {"V2": "N", "V3": "N", "M": "N m", "peak": "per m of wave amplitude", "omega": "rad/s",
+                  "period": "s", "wavelength": "m", "hs": "m", "mass": "kg", "length": "m"},
+        "hull": {
+            "twin": bool(analysis.hull.twin),
+            "displacement": float(hydro.displacement),
+            "volume": float(hydro.volume),
+            "b_m": float(analysis.b_m),
+            "n_wet_stations": len(analysis.stations),
+            "gm_t": None if hydro.gm_t is None else _finite_or_none(hydro.gm_t),
+            "total_mass": float(ship.total_mass),
+            "z_g": float(ship.z_g),
+        },
+        "frequencies": {
+            "n": int(omega.size),
+            "omega_min": float(omega.min()),
+            "omega_max": float(omega.max()),
+            "lambda_over_bm_min": float(lob.min()),
+            "lambda_over_bm_max": float(lob.max()),
+            "adapted": bool(analysis.settings.adapt and analysis.settings.omega is None),
+        },
+        "natural_periods": {k: _finite_or_none(v) for k, v in nat.items() if k in ("heave", "roll", "pitch")},
+        "resonances": [
+            {"omega": float(r.omega), "q_factor": float(r.q_factor), "wavelength": float(r.wavelength),
+             "lambda_over_bm": float(r.wavelength / analysis.b_m), "symmetry": str(r.symmetry)}
+            for r in analysis.resonances
+        ],
+        "sea_states": rows,
+        "loads": loads,
+        "equilibrium_residuals": [dict(r) for r in load_cases.equilibrium_residuals],
+        "load_cases": {
+            "computed": bool(load_cases.computed),
+            "formats": list(config.data["output"]["formats"]),
+            "manifest": manifest,
+        },
+        "notes": list(analysis.notes) + stat_notes,
+        "failures": failures,
+    }
+    doc["natural_periods"].setdefault("heave", None)
+    doc["natural_periods"].setdefault("roll", None)
+    return doc
+
+
+def validate_summary(doc: dict) -> None:
+    """Check a summary against ``schemas/summary.schema.json``.
+
+    Raises
+    ------
+    RuntimeError
+        The document breaks the schema (a bug of the writer, not of the inputs).
+    """
+    import jsonschema
+
+    with open(SUMMARY_SCHEMA_PATH, encoding="utf-8") as fh:
+        schema = json.load(fh)
+    err = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(doc))
+    if err is not None:
+        where = "/".join(str(p) for p in err.absolute_path) or "(top level)"
+        raise RuntimeError(f"summary.json does not match its schema at {where}: {err.message}")
+
+
+# --------------------------------------------------------------------------
+# Output helpers (printing lives here only)
+# --------------------------------------------------------------------------
+class _Progress:
+    """A tqdm bar over the distinct sections, one per solver pass."""
+
+    def __init__(self, enabled: bool):
+        self.enabled = enabled
+        self.bar = None
+        self.last = 0
+        self.passes = 0
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        from tqdm import tqdm
+
+        if self.bar is None or done <= self.last or total != self.bar.total:
+            self.close()
+            self.passes += 1
+            desc = "sections" if self.passes == 1 else f"sections (refinement {self.passes - 1})"
+            self.bar = tqdm(total=total, desc=desc, unit="section", file=sys.stderr, dynamic_ncols=True)
+        self.bar.update(done - self.bar.n)
+        self.last = done
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+            self.last = 0
+
+
+def _fmt(v, spec: str = ".4g") -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def format_summary_table(doc: dict) -> str:
+    """Plain-text table of a summary: loads, peaks and significant amplitudes."""
+    names = [s["name"] for s in doc["sea_states"]]
+    head = ["location", "comp", "peak /m", "omega rad/s", "lambda/B_m"] + [f"sig.amp {n}" for n in names]
+    rows = []
+    for loc, comps in doc["loads"].items():
+        for comp, d in comps.items():
+            unit = doc["units"].get(comp, "")
+            rows.append([loc, f"{comp} [{unit}]", _fmt(d["peak"], ".4e"), _fmt(d["omega_peak"], ".4f"),
+                         _fmt(d["lambda_over_bm_peak"], ".3f")]
+                        + [_fmt(s["significant_amplitude"], ".4e") for s in d["statistics"]])
+    widths = [max(len(r[i]) for r in [head] + rows) for i in range(len(head))]
+    line = lambda r: "  ".join(c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths)))
+    out = [line(head), "  ".join("-" * w for w in widths)] + [line(r) for r in rows]
+    nat = doc["natural_periods"]
+    out.append("")
+    out.append("natural periods: " + ", ".join(f"{k} {_fmt(v, '.3f')} s" for k, v in nat.items()))
+    if doc["resonances"]:
+        out.append("gap resonances: " + ", ".join(
+            f"omega {r['omega']:.4f} rad/s (Q {r['q_factor']:.3g}, lambda/B_m {r['lambda_over_bm']:.3f}, {r['symmetry']})"
+            for r in doc["resonances"]))
+    f = doc["frequencies"]
+    out.append(f"frequencies: {f['n']} over {f['omega_min']:.4g}-{f['omega_max']:.4g} rad/s"
+               f"{' (adapted)' if f['adapted'] else ''}; B_m = {doc['hull']['b_m']:.4g} m")
+    if not doc["load_cases"]["computed"]:
+        out.append("load cases and exports: not computed by this version (requested formats: "
+                   f"{', '.join(doc['load_cases']['formats']) or 'none'})")
+    for n in doc["notes"]:
+        out.append(f"note: {n}")
+    for fl in doc["failures"]:
+        out.append(f"failed: {fl['stage']} {fl.get('what', '')}: {fl['error']}")
+    return "\n".join(out)
+
+
+# --------------------------------------------------------------------------
+# Commands
+# --------------------------------------------------------------------------
+def _load_config(path):
+    from swath_fe.config import load_config
+
+    try:
+        return load_config(path)
+    except (ValueError, OSError) as exc:
+        raise UsageError(str(exc)) from exc
+
+
+def cmd_validate(args) -> int:
+    cfg = _load_config(args.config)
+    print(f"{cfg.path}: OK")
+    return EXIT_OK
+
+
+def cmd_run(args) -> int:
+    from swath_fe._io import write_text_atomic
+    from swath_fe.analysis import analyse
+
+    cfg = _load_config(args.config)
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    overrides: dict[str, Any] = {}
+    if args.workers is not None:
+        overrides["workers"] = args.workers
+    if args.no_adapt:
+        overrides["adapt"] = False
+    out_dir = Path(args.out) if args.out is not None else Path("out") / cfg.path.stem
+    try:
+        hull = cfg.hull()
+        settings = cfg.settings(**overrides)
+        mass = cfg.mass()
+        sea_states = cfg.sea_states()
+    except (ValueError, OSError) as exc:
+        raise UsageError(str(exc)) from exc
+    progress = _Progress(enabled=not args.quiet)
+    try:
+        analysis = analyse(hull, settings, mass, source=str(cfg.path), callback=progress)
+    finally:
+        progress.close()
+    load_cases = load_case_stage(analysis, cfg, out_dir)
+    doc = build_summary(analysis, cfg, sea_states=sea_states, load_cases=load_cases, out_dir=out_dir,
+                        overrides=overrides)
+    validate_summary(doc)
+    path = write_text_atomic(out_dir / SUMMARY_NAME, json.dumps(doc, indent=2, allow_nan=False) + "\n")
+    print(format_summary_table(doc))
+    print(f"summary: {path}")
+    return EXIT_OK
+
+
+def cmd_sections(args) -> int:
+    from swath_fe._io import atomic_path
+    from swath_fe.geometry import KIND_DRY, Hull, slice_mesh
+
+    if args.n < 1:
+        raise UsageError(f"--n must be >= 1, got {args.n}")
+    try:
+        hull = Hull.from_file(args.hull, units=args.units, scale=args.scale, translate=tuple(args.translate),
+                              draft=args.draft)
+        stations = hull.stations(n=args.n)
+    except (ValueError, OSError) as exc:
+        raise UsageError(str(exc)) from exc
+    out = Path(args.out) if args.out is not None else Path(Path(args.hull).stem + "_sections.png")
+    xs = np.array([s.x for s in stations])
+    loops = slice_mesh(hull.vertices, hull.faces, xs, axis=0)
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import cm, colors
+
+    norm = colors.Normalize(vmin=float(xs.min()), vmax=float(xs.max()) if xs.max() > xs.min() else float(xs.min()) + 1)
+    cmap = matplotlib.colormaps["viridis"]
+    fig, ax = plt.subplots(figsize=(9, 5), dpi=120)
+    try:
+        for st, plane in zip(stations, loops):
+            c = cmap(norm(st.x))
+            for pts, closed in plane:
+                p = np.vstack([pts, pts[:1]]) if closed else pts
+                ax.plot(p[:, 0], p[:, 1], color=c, lw=0.6, alpha=0.5)
+            for wet in st.all_contours:
+                w = np.asarray(wet)
+                ax.plot(w[:, 0], w[:, 1], color=c, lw=1.2)
+        ax.axhline(0.0, color="tab:blue", lw=0.8, ls="--", label="waterline z = 0")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("y, m (to port)")
+        ax.set_ylabel("z, m (up)")
+        n_wet = sum(s.kind != KIND_DRY for s in stations)
+        ax.set_title(f"{Path(args.hull).name}: {len(stations)} stations ({n_wet} wet); wetted contours bold")
+        sm = cm.ScalarMappable(norm=norm, cmap=cmap)
+        fig.colorbar(sm, ax=ax, label="x, m (forward)")
+        ax.legend(loc="lower right", fontsize="small")
+        fig.tight_layout()
+        with atomic_path(out, suffix=".png") as tmp:
+            fig.savefig(tmp, format="png")
+    finally:
+        plt.close(fig)
+    print(f"{'x m':>10} {'dx m':>8} {'kind':<17} {'area m^2':>10} {'wl breadth m':>12}")
+    for s in stations:
+        print(f"{s.x:10.4g} {s.dx:8.4g} {s.kind:<17} {s.area:10.4g} {s.waterline_breadth:12.4g}")
+    print(f"sections: {out}")
+    return EXIT_OK
+
+
+def cmd_plugins(args) -> int:
+    from swath_fe.exporters import list_exporters, plugin_failures
+
+    exporters = list_exporters(refresh=True)
+    if not exporters:
+        print("no exporter installed")
+    width = max([len(n) for n in exporters] + [4])
+    for name, cls in sorted(exporters.items()):
+        print(f"{name:<{width}}  {' '.join(cls.extensions):<12}  {cls.description}")
+    for name, fail in sorted(plugin_failures().items()):
+        print(f"{name:<{width}}  (failed to load {fail.value}: {fail.reason})")
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------
+# Argument parsing and error display
+# --------------------------------------------------------------------------
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line, handled by :func:`main`."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        sub = self.prog[len(PROG):].strip()
+        raise UsageError(f"{sub + ': ' if sub else ''}{message} (see '{self.prog} --help')")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``swath-fe`` (its help is the usage text)."""
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
+                        help="log progress details and show the traceback of an error")
+    p = _Parser(
+        prog=PROG,
+        description="Twin-hull (SWATH, catamaran) wave loads by 2D strip theory, from a CAD hull to FE load cases.",
+        epilog="Exit status: 0 success, 2 bad command line or input (config, hull file), 1 the run failed.",
+    )
+    p.add_argument("-v", "--verbose", action="store_true", default=False,
+                   help="log progress details and show the traceback of an error")
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    r = sub.add_parser("run", parents=[common], help="analyse the hull of a config and write DIR/summary.json",
+                       description="Hull -> stations -> section hydrodynamics -> motions -> cut loads -> "
+                                   "statistics in the configured sea states; prints a summary table and writes "
+                                   "DIR/summary.json (schemas/summary.schema.json).")
+    r.add_argument("config", metavar="CONFIG", help="TOML config file (schemas/config.schema.json)")
+    r.add_argument("--out", metavar="DIR", help="output directory (default: out/<config name>)")
+    r.add_argument("--workers", metavar="N", type=int, help="processes for the section solutions (default: automatic)")
+    r.add_argument("--no-adapt", action="store_true", help="keep the base frequency grid (frequencies.adapt = false)")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    v = sub.add_parser("validate", parents=[common], help="check a config against the schema",
+                       description="Validate CONFIG (schema, hull file, exporters); print one line.")
+    v.add_argument("config", metavar="CONFIG")
+    v.set_defaults(func=cmd_validate)
+
+    s = sub.add_parser("sections", parents=[common], help="slice a hull into stations and plot them",
+                       description="Cut HULL at N stations and plot the contours in the y-z plane, coloured by x "
+                                   "(wetted contours bold), to a PNG; print the stations.")
+    s.add_argument("hull", metavar="HULL", help="mesh file (STL, OBJ, PLY, ...)")
+    s.add_argument("--n", type=int, default=40, help="number of stations (default: 40)")
+    s.add_argument("--out", metavar="PNG", help="image file (default: <hull name>_sections.png)")
+    s.add_argument("--units", default="m", help="length unit of the file (default: m)")
+    s.add_argument("--scale", type=float, default=1.0, help="extra scale factor (default: 1)")
+    s.add_argument("--translate", type=float, nargs=3, default=(0.0, 0.0, 0.0), metavar=("X", "Y", "Z"),
+                   help="translation in m after scaling (default: 0 0 0)")
+    s.add_argument("--draft", type=float, help="waterline height above the mesh's z = 0, m (default: as meshed)")
+    s.set_defaults(func=cmd_sections)
+
+    pl = sub.add_parser("plugins", parents=[common], help="list the installed exporters",
+                        description="List the exporter plugins (entry-point group swath_fe.exporters).")
+    pl.set_defaults(func=cmd_plugins)
+    return p
+
+
+def _error(message: str) -> None:
+    text = " ".join(str(message).split())  # one line, whatever the exception held
+    print(f"{PROG}: error: {text}", file=sys.stderr)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``swath-fe`` console script.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status (0, 1, 2 or 130).
+    """
+    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    verbose = "-v" in argv or "--verbose" in argv
+    try:
+        args = parser.parse_args(argv)
+    except UsageError as exc:
+        if verbose:
+            raise
+        _error(exc)
+        return EXIT_USAGE
+    except SystemExit as exc:  # --help, --version
+        return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE
+    verbose = bool(getattr(args, "verbose", False))
+    if verbose:
+        logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    try:
+        return args.func(args)
+    except UsageError as exc:
+        if verbose:
+            raise
+        _error(exc)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        if verbose:
+            raise
+        _error("interrupted")
+        return EXIT_INTERRUPTED
+    except (ValueError, OSError) as exc:
+        if verbose:
+            raise
+        _error(exc)
+        return EXIT_RUNTIME
+    except Exception as exc:  # a bug: still one line, the traceback with --verbose
+        if verbose:
+            raise
+        _error(f"internal error: {type(exc).__name__}: {exc} (rerun with --verbose for the traceback)")
+        return EXIT_RUNTIME
+
+
+if __name__ == "__main__":
+    sys.exit(main())

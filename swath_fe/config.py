@@ -1,0 +1,466 @@
+"""The run configuration: one TOML file, validated, turned into the pipeline's inputs.
+
+:func:`load_config` reads a TOML file with the standard library's
+:mod:`tomllib`, validates it against ``schemas/config.schema.json`` (JSON
+Schema draft 2020-12: every table and key, its unit, its default; unknown keys
+are rejected), fills in the documented defaults, runs the checks a schema
+cannot express (ranges in order, the hull file exists, the exporters are
+installed, sea-state names are unique) and returns a frozen :class:`Config`.
+Its builders hand each stage the object it takes:
+
+* :meth:`Config.hull` -> :class:`swath_fe.geometry.Hull`
+* :meth:`Config.settings` -> :class:`swath_fe.analysis.AnalysisSettings`
+* :meth:`Config.mass` -> :class:`swath_fe.mass.MassConfig`
+* :meth:`Config.sea_states` -> tuple of :class:`SeaState`
+
+Every problem is one :class:`ValueError` whose message names the file, the key
+path (``mass.z_g``, ``sea_states[1].tp``) and the offending value.
+
+Tables (see the schema for every key): ``[hull]``, ``[stations]``,
+``[environment]``, ``[mass]``, ``[crossdeck]``, ``[frequencies]``,
+``[[sea_states]]``, ``[output]``, and the free-form metadata tables
+``[reference]`` and ``[generator]``.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import hashlib
+import json
+import logging
+import math
+import tomllib
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+LOG = logging.getLogger(__name__)
+
+__all__ = ["SCHEMA_PATH", "Config", "SeaState", "load_config", "config_schema", "validate_data", "key_path"]
+
+#: The configuration schema (JSON Schema draft 2020-12).
+SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.json"
+
+SPECTRUM_ABBREVIATIONS = {"pierson-moskowitz": "PM", "bretschneider": "Bretschneider", "jonswap": "JONSWAP"}
+# Which optional sea-state parameters each spectrum takes (the schema's
+# if/then rules, repeated here to word the errors).
+_SPECTRUM_PARAMETERS = {"pierson-moskowitz": (), "bretschneider": ("tp",), "jonswap": ("tp", "gamma")}
+_MAX_REPORTED_ERRORS = 4
+
+
+@lru_cache(maxsize=1)
+def config_schema() -> dict:
+    """The configuration schema as a dict (cached; do not mutate)."""
+    with open(SCHEMA_PATH, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+@dataclass(frozen=True)
+class SeaState:
+    """One configured sea state.
+
+    Attributes
+    ----------
+    name : str
+        Unique label used in the outputs.
+    spectrum : swath_fe.spectra.WaveSpectrum
+    duration : float, s
+        Exposure time of the most probable maximum.
+    parameters : dict
+        The config entry with its defaults (spectrum, hs, tp, gamma, duration_hours).
+    """
+
+    name: str
+    spectrum: Any
+    duration: float
+    parameters: dict
+
+
+@dataclass(frozen=True)
+class Config:
+    """A validated configuration (build it with :func:`load_config`).
+
+    Attributes
+    ----------
+    path : pathlib.Path
+        The config file, absolute.
+    data : dict
+        The validated content with every documented default filled in (keys
+        whose default is ``null`` -- "computed or detected" -- are left out).
+        Treat it as read-only.
+    hull_file : pathlib.Path
+        ``hull.file`` resolved against the config's directory.
+    sha256 : str
+        Hash of the config file's bytes (provenance of the outputs).
+    """
+
+    path: Path
+    data: dict
+    hull_file: Path
+    sha256: str
+
+    @property
+    def source(self) -> str:
+        """The config file's name, for messages."""
+        return str(self.path)
+
+    def section(self, name: str) -> dict:
+        """One table of :attr:`data` (a copy)."""
+        return copy.deepcopy(self.data.get(name, {}))
+
+    def hull(self):
+        """The hull mesh placed in the project axes.
+
+        Returns
+        -------
+        swath_fe.geometry.Hull
+
+        Raises
+        ------
+        ValueError
+            The mesh cannot be read or fails the geometry checks (the message
+            names the file).
+        """
+        from swath_fe.geometry import Hull
+
+        h = self.data["hull"]
+        return Hull.from_file(
+            self.hull_file,
+            units=h["units"],
+            scale=float(h["scale"]),
+            translate=tuple(float(v) for v in h["translate"]),
+            draft=_opt_float(h.get("draft")),
+            twin=h.get("twin"),
+            symmetry_tol=_opt_float(h.get("symmetry_tol")),
+        )
+
+    def settings(self, **overrides):
+        """The analysis settings.
+
+        Parameters
+        ----------
+        **overrides
+            Fields of :class:`~swath_fe.analysis.AnalysisSettings` replacing the
+            config's values (e.g. ``workers=2``, ``adapt=False``).
+
+        Returns
+        -------
+        swath_fe.analysis.AnalysisSettings
+        """
+        from swath_fe.analysis import AnalysisSettings
+
+        st, env, fr = self.data["stations"], self.data["environment"], self.data["frequencies"]
+        omega = fr.get("omega")
+        kw = dict(
+            neutral_axis_height=float(self.data["crossdeck"]["neutral_axis_height"]),
+            n_stations=int(st["n"]),
+            n_panels=int(st["n_panels"]),
+            lambda_over_bm=tuple(float(v) for v in fr["lambda_over_bm"]),
+            n_frequencies=int(fr["n"]),
+            omega=None if omega is None else np.sort(np.asarray(omega, dtype=float)),
+            adapt=bool(fr["adapt"]),
+            gap_damping=float(fr["gap_damping"]),
+            rho=float(env["rho"]),
+            g=float(env["g"]),
+        )
+        kw.update(overrides)
+        return AnalysisSettings(**kw)
+
+    def mass(self):
+        """The mass data.
+
+        Returns
+        -------
+        swath_fe.mass.MassConfig
+        """
+        from swath_fe.mass import MassConfig
+
+        m = self.data["mass"]
+        kw = {k: _opt_float(v) for k, v in m.items() if k != "allow_mass_mismatch"}
+        return MassConfig(allow_mass_mismatch=bool(m["allow_mass_mismatch"]), **kw)
+
+    def sea_states(self) -> tuple[SeaState, ...]:
+        """The configured sea states (the schema's default: a few Pierson-Moskowitz seas).
+
+        Returns
+        -------
+        tuple of SeaState
+        """
+        from swath_fe import spectra
+
+        g = float(self.data["environment"]["g"])
+        out = []
+        for entry in self.data["sea_states"]:
+            kind, hs = entry["spectrum"], float(entry["hs"])
+            if kind == "pierson-moskowitz":
+                spec = spectra.PiersonMoskowitz(hs, g=g)
+            elif kind == "bretschneider":
+                spec = spectra.Bretschneider(hs, float(entry["tp"]))
+            else:
+                spec = spectra.Jonswap(hs, float(entry["tp"]), float(entry["gamma"]))
+            out.append(SeaState(entry["name"], spec, 3600.0 * float(entry["duration_hours"]), dict(entry)))
+        return tuple(out)
+
+
+def _opt_float(v):
+    return None if v is None else float(v)
+
+
+# --------------------------------------------------------------------------
+# Loading and validation
+# --------------------------------------------------------------------------
+def load_config(path, *, check_plugins: bool = True) -> Config:
+    """Read, validate and complete a TOML configuration.
+
+    Parameters
+    ----------
+    path : path-like
+        The TOML file.
+    check_plugins : bool, keyword-only
+        Check that every ``output.formats`` entry is an installed exporter.
+
+    Returns
+    -------
+    Config
+
+    Raises
+    ------
+    ValueError
+        The file is missing or not TOML, or the content breaks the schema or a
+        cross-key check; the message names the file, the key path and the value.
+    """
+    path = Path(path).expanduser().resolve()
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ValueError(f"config file {str(path)!r}: no such file") from None
+    except OSError as exc:
+        raise ValueError(f"config file {str(path)!r}: cannot read it ({exc.strerror or exc})") from None
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: invalid TOML: {exc}") from None
+    data = validate_data(data, source=str(path))
+    hull_file = (path.parent / data["hull"]["file"]).resolve()
+    if not hull_file.is_file():
+        raise ValueError(
+            f"{path}: hull.file = {data['hull']['file']!r}: no such file {str(hull_file)!r} "
+            "(the path is relative to the config file's directory)"
+        )
+    if check_plugins:
+        _check_formats(data, str(path))
+    return Config(path=path, data=data, hull_file=hull_file, sha256=hashlib.sha256(raw).hexdigest())
+
+
+def validate_data(data: Mapping[str, Any], *, source: str = "config") -> dict:
+    """Validate a parsed configuration and return it with its defaults filled in.
+
+    Parameters
+    ----------
+    data : mapping
+        The parsed TOML.
+    source : str
+        Name of the file, for messages.
+
+    Returns
+    -------
+    dict
+        A new dict; ``data`` is not modified.
+
+    Raises
+    ------
+    ValueError
+        One error naming ``source``, the key path and the value (with up to
+        three further problems appended).
+    """
+    import jsonschema
+
+    schema = config_schema()
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(data), key=lambda e: (_path_key(e.absolute_path), e.validator))
+    if errors:
+        # A bad value inside an if/then branch also fails the branch; keep
+        # the most specific message per key path.
+        msgs = list(dict.fromkeys(_describe(e, data, schema) for e in errors))
+        more = len(msgs) - _MAX_REPORTED_ERRORS
+        text = "; ".join(msgs[:_MAX_REPORTED_ERRORS]) + (f"; and {more} more" if more > 0 else "")
+        raise ValueError(f"{source}: {text}")
+    out = _fill_defaults(copy.deepcopy(dict(data)), schema, schema)
+    _check_semantics(out, source)
+    return out
+
+
+def _path_key(path) -> tuple:
+    return tuple((0, p) if isinstance(p, int) else (1, str(p)) for p in path)
+
+
+def key_path(parts) -> str:
+    """'mass.z_g', 'sea_states[1].tp' from a sequence of keys and indices."""
+    s = ""
+    for p in parts:
+        if isinstance(p, int):
+            s += f"[{p}]"
+        else:
+            s += ("." if s else "") + str(p)
+    return s or "(top level)"
+
+
+def _resolve(schema: dict, root: dict) -> dict:
+    ref = schema.get("$ref")
+    if ref and ref.startswith("#/"):
+        node = root
+        for part in ref[2:].split("/"):
+            node = node[part]
+        return node
+    return schema
+
+
+def _subschema(root: dict, parts) -> dict:
+    """The schema node that describes the value at ``parts`` (best effort)."""
+    node = root
+    for p in parts:
+        node = _resolve(node, root)
+        if isinstance(p, int):
+            node = node.get("items", {})
+        else:
+            node = node.get("properties", {}).get(p, {})
+    return _resolve(node, root)
+
+
+def _show(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _describe(err, data, root) -> str:
+    """One readable sentence for one jsonschema error."""
+    parts = list(err.absolute_path)
+    where = key_path(parts)
+    value = err.instance
+    v = err.validator
+    if v == "additionalProperties":
+        allowed = sorted(_subschema(root, parts).get("properties", {}))
+        extra = [k for k in value if k not in allowed]
+        msgs = []
+        for k in extra:
+            hint = difflib.get_close_matches(k, allowed, n=1)
+            table = f"[{where}]" if parts else "the top level"
+            msgs.append(
+                f"unknown key {key_path(parts + [k])} = {_show(value[k])}"
+                + (f" (did you mean {key_path(parts + [hint[0]])}?)" if hint else f"; {table} accepts {', '.join(allowed)}")
+            )
+        return "; ".join(msgs)
+    if v == "required":
+        missing = [k for k in err.validator_value if k not in value]
+        spec = value.get("spectrum") if isinstance(value, dict) and "spectrum" in value else None
+        extra = f" for spectrum {spec!r}" if spec and err.schema_path and "then" in err.schema_path else ""
+        return "; ".join(f"missing required key {key_path(parts + [k])}{extra}" for k in missing)
+    if v == "not" and isinstance(value, dict) and value.get("spectrum") in _SPECTRUM_PARAMETERS:
+        spec = value["spectrum"]
+        bad = [k for k in ("tp", "gamma") if k in value and k not in _SPECTRUM_PARAMETERS[spec]]
+        return "; ".join(
+            f"{key_path(parts + [k])} = {_show(value[k])} is not allowed for spectrum {spec!r}" for k in bad
+        ) or f"{where}: {err.message}"
+    if v == "type":
+        want = err.validator_value
+        want = " or ".join(want) if isinstance(want, list) else want
+        article = "an" if str(want)[0] in "aeiou" else "a"
+        return f"{where} = {_show(value)}: expected {article} {want}, got {type(value).__name__}"
+    if v in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        op = {"minimum": ">=", "maximum": "<=", "exclusiveMinimum": ">", "exclusiveMaximum": "<"}[v]
+        return f"{where} = {_show(value)}: must be {op} {err.validator_value}"
+    if v == "enum":
+        return f"{where} = {_show(value)}: must be one of {', '.join(map(repr, err.validator_value))}"
+    if v in ("minItems", "maxItems"):
+        n = err.validator_value
+        return f"{where} = {_show(value)}: needs {'at least' if v == 'minItems' else 'at most'} {n} item(s)"
+    if v == "minLength":
+        return f"{where} = {_show(value)}: must not be empty"
+    if v == "uniqueItems":
+        return f"{where} = {_show(value)}: has repeated items"
+    if v == "pattern":
+        return f"{where} = {_show(value)}: must match {err.validator_value!r}"
+    return f"{where} = {_show(value)}: {err.message}"
+
+
+def _fill_defaults(value, schema: dict, root: dict):
+    """Fill the schema's non-null defaults into tables, recursively (in place)."""
+    schema = _resolve(schema, root)
+    if isinstance(value, dict) and schema.get("type") == "object":
+        for key, sub in schema.get("properties", {}).items():
+            sub_r = _resolve(sub, root)
+            if key not in value and sub_r.get("default") is not None:
+                value[key] = copy.deepcopy(sub_r["default"])
+            if key in value:
+                value[key] = _fill_defaults(value[key], sub_r, root)
+    elif isinstance(value, list) and "items" in schema:
+        value = [_fill_defaults(v, schema["items"], root) for v in value]
+    return value
+
+
+def _check_semantics(data: dict, source: str) -> None:
+    """Checks across keys that JSON Schema does not express."""
+    lo, hi = data["frequencies"]["lambda_over_bm"]
+    if not lo < hi:
+        raise ValueError(f"{source}: frequencies.lambda_over_bm = {[lo, hi]!r}: the minimum must be below the maximum")
+    omega = data["frequencies"].get("omega")
+    if omega is not None and len(set(omega)) != len(omega):
+        raise ValueError(f"{source}: frequencies.omega = {_show(omega)}: the frequencies must be distinct")
+    for name in ("draft", "symmetry_tol"):
+        v = data["hull"].get(name)
+        if v is not None and not math.isfinite(v):
+            raise ValueError(f"{source}: hull.{name} = {v!r}: must be finite")
+    if any(not math.isfinite(v) for v in data["hull"]["translate"]):
+        raise ValueError(f"{source}: hull.translate = {data['hull']['translate']!r}: must be finite")
+    for table in ("mass", "crossdeck", "environment"):
+        for k, v in data[table].items():
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ValueError(f"{source}: {table}.{k} = {v!r}: must be finite")
+    cd = data["crossdeck"]
+    if cd.get("box_bottom") is not None and cd.get("box_top") is not None and not cd["box_bottom"] < cd["box_top"]:
+        raise ValueError(
+            f"{source}: crossdeck.box_top = {cd['box_top']!r} must exceed crossdeck.box_bottom = {cd['box_bottom']!r}"
+        )
+    seen: dict[str, int] = {}
+    for i, entry in enumerate(data["sea_states"]):
+        if entry["spectrum"] != "jonswap":
+            entry.pop("gamma", None)  # filled by default, meaningless for this spectrum
+        for k in ("hs", "tp", "duration_hours"):
+            v = entry.get(k)
+            if v is not None and not math.isfinite(v):
+                raise ValueError(f"{source}: sea_states[{i}].{k} = {v!r}: must be finite")
+        if "name" not in entry:
+            entry["name"] = _sea_state_name(entry)
+        if entry["name"] in seen:
+            raise ValueError(
+                f"{source}: sea_states[{i}].name = {entry['name']!r} repeats sea_states[{seen[entry['name']]}]; "
+                "give each sea state a distinct name"
+            )
+        seen[entry["name"]] = i
+
+
+def _sea_state_name(entry: dict) -> str:
+    parts = [SPECTRUM_ABBREVIATIONS[entry["spectrum"]], f"Hs={entry['hs']:g} m"]
+    if "tp" in entry:
+        parts.append(f"Tp={entry['tp']:g} s")
+    if entry["spectrum"] == "jonswap":
+        parts.append(f"gamma={entry['gamma']:g}")
+    return " ".join(parts)
+
+
+def _check_formats(data: dict, source: str) -> None:
+    from swath_fe.exporters import list_exporters
+
+    installed = list_exporters()
+    for i, name in enumerate(data["output"]["formats"]):
+        if name not in installed:
+            raise ValueError(
+                f"{source}: output.formats[{i}] = {name!r}: no such exporter; installed: "
+                f"{', '.join(sorted(installed)) or '(none)'}"
+            )
