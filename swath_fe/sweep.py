@@ -1,0 +1,387 @@
+"""Design spirals: many hull variants, evaluated in parallel, locally or on Dask.
+
+A sweep file (TOML) names a base ship of the parametric generator
+(:mod:`swath_fe.generator`) and ranges of its parameters, and/or a list of
+hull files::
+
+    [sweep]
+    base = "swath4"              # a Table-4 ship fitted by the generator
+    mode = "grid"                # "grid": every combination; "zip": element-wise
+    z_g = 0.97536                # m above the waterline (mass model)
+    neutral_axis_height = 6.4008 # m
+    [sweep.parameters]           # any SwathParams field, m
+    separation = [20.0, 22.86, 26.0]
+    strut_beam = [2.0, 2.4384]
+    [[sweep.hulls]]              # optional: hull files (placement as in a config)
+    file = "other.stl"
+    draft = 8.5
+    [sweep.settings]             # AnalysisSettings fields
+    n_stations = 24
+    [[sweep.sea_states]]
+    spectrum = "pierson-moskowitz"
+    hs = 4.0
+
+Each variant is evaluated by :func:`evaluate_variant` (a pure function of a
+JSON-able dict, so it runs in a process pool or on a Dask worker).  Finished
+variants are cached under ``<out>/cache/<hash>.json`` by a content hash of
+their inputs and the software version, so a rerun skips them; a failed
+variant is recorded with its error and does not stop the sweep.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import hashlib
+import io
+import itertools
+import json
+import logging
+import multiprocessing
+import os
+import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from ._io import atomic_path, write_text_atomic
+
+LOG = logging.getLogger(__name__)
+
+RESULT_KEYS = (
+    "peak_M", "lambda_peak_M", "peak_V2", "lambda_peak_V2", "peak_V3", "lambda_peak_V3",
+    "heave_period", "roll_period", "displacement",
+)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep definition.
+
+    Attributes
+    ----------
+    variants : tuple of dict
+        JSON-able inputs of each variant (see :func:`evaluate_variant`).
+    source : str
+        The sweep file.
+    """
+
+    variants: tuple
+    source: str = ""
+    varied: tuple = field(default_factory=tuple)
+
+
+_ALLOWED = {"base", "mode", "z_g", "neutral_axis_height", "parameters", "hulls", "settings", "sea_states", "mass"}
+
+
+def load_sweep(path) -> SweepSpec:
+    """Read a sweep file (see the module docstring) into its variants.
+
+    Raises
+    ------
+    ValueError
+        Unknown keys, bad parameter names or values, naming the key path.
+    """
+    import tomllib
+
+    from .generator import SwathParams
+    from .analysis import AnalysisSettings
+
+    path = Path(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ValueError(f"{path}: cannot read the sweep file: {exc}") from None
+    if set(raw) != {"sweep"}:
+        raise ValueError(f"{path}: expected a single [sweep] table, got {sorted(raw)}")
+    sw = raw["sweep"]
+    unknown = set(sw) - _ALLOWED
+    if unknown:
+        raise ValueError(f"{path}: unknown key sweep.{sorted(unknown)[0]} (allowed: {sorted(_ALLOWED)})")
+    base = sw.get("base")
+    params = sw.get("parameters", {})
+    valid = {f.name for f in fields(SwathParams)}
+    for k, v in params.items():
+        if k not in valid:
+            raise ValueError(f"{path}: sweep.parameters.{k} is not a generator parameter (choose from {sorted(valid)})")
+        if not isinstance(v, list) or not v or not all(isinstance(x, (int, float)) for x in v):
+            raise ValueError(f"{path}: sweep.parameters.{k} must be a non-empty list of numbers, got {v!r}")
+    settings = sw.get("settings", {})
+    svalid = {f.name for f in fields(AnalysisSettings)} - {"omega", "cuts", "neutral_axis_height"}
+    for k in settings:
+        if k not in svalid:
+            raise ValueError(f"{path}: unknown key sweep.settings.{k} (allowed: {sorted(svalid)})")
+    if "z_g" not in sw or "neutral_axis_height" not in sw:
+        raise ValueError(f"{path}: sweep.z_g and sweep.neutral_axis_height are required (m above the waterline)")
+    common = {"z_g": float(sw["z_g"]), "neutral_axis_height": float(sw["neutral_axis_height"]),
+              "settings": settings, "sea_states": sw.get("sea_states", [{"spectrum": "pierson-moskowitz", "hs": 4.0}]),
+              "mass": sw.get("mass", {})}
+    variants = []
+    if params:
+        if base is None:
+            raise ValueError(f"{path}: sweep.base (a generator ship: swath_cva, swath1, swath4) is needed with sweep.parameters")
+        names = list(params)
+        mode = sw.get("mode", "grid")
+        if mode == "grid":
+            combos = list(itertools.product(*(params[n] for n in names)))
+        elif mode == "zip":
+            lens = {len(params[n]) for n in names}
+            if len(lens) != 1:
+                raise ValueError(f"{path}: sweep.mode = 'zip' needs equally long parameter lists, got lengths {sorted(lens)}")
+            combos = list(zip(*(params[n] for n in names)))
+        else:
+            raise ValueError(f"{path}: sweep.mode must be 'grid' or 'zip', got {mode!r}")
+        for combo in combos:
+            over = dict(zip(names, (float(x) for x in combo)))
+            name = base + "_" + "_".join(f"{k}={v:g}" for k, v in over.items())
+            variants.append({"name": name, "base": base, "parameters": over, **common})
+    for k, h in enumerate(sw.get("hulls", [])):
+        if "file" not in h:
+            raise ValueError(f"{path}: sweep.hulls[{k}].file is missing")
+        hh = dict(h)
+        hh["file"] = str((path.parent / h["file"]).resolve())
+        variants.append({"name": Path(h["file"]).stem, "hull": hh, **common})
+    if not variants:
+        raise ValueError(f"{path}: the sweep has no variants (give sweep.parameters and/or sweep.hulls)")
+    return SweepSpec(variants=tuple(variants), source=str(path), varied=tuple(params))
+
+
+def variant_hash(variant: dict) -> str:
+    """Content hash of a variant's inputs (and the hull file's bytes)."""
+    h = hashlib.sha256()
+    h.update(json.dumps(variant, sort_keys=True).encode())
+    h.update(__version__.encode())
+    if "hull" in variant:
+        with contextlib.suppress(OSError):
+            h.update(Path(variant["hull"]["file"]).read_bytes())
+    return h.hexdigest()[:20]
+
+
+def evaluate_variant(variant: dict) -> dict:
+    """Evaluate one variant: build or load the hull, analyse it, summarise.
+
+    Returns a JSON-able dict with the inputs, the key results
+    (:data:`RESULT_KEYS`, SI units per unit wave amplitude, lambda in m) and
+    the significant amplitudes per sea state; or the error (``error`` key)
+    when the variant failed.  Never raises.
+    """
+    out = {"name": variant.get("name"), "inputs": variant}
+    try:
+        from dataclasses import replace
+
+        from .analysis import AnalysisSettings, analyse
+        from .geometry import Hull
+        from .mass import MassConfig
+        from .statistics import SeaState, load_statistics
+
+        if "hull" in variant:
+            h = variant["hull"]
+            hull = Hull.from_file(h["file"], units=h.get("units", "m"), scale=h.get("scale", 1.0),
+                                  translate=tuple(h.get("translate", (0, 0, 0))), draft=h.get("draft"), twin=h.get("twin"))
+        else:
+            from .generator import build_swath, fit_swath
+
+            p = replace(fit_swath(variant["base"]), **variant["parameters"])
+            v, f = build_swath(p)
+            hull = Hull.from_mesh(v, f, source=variant["name"])
+        st = AnalysisSettings(neutral_axis_height=variant["neutral_axis_height"], workers=1, **variant.get("settings", {}))
+        mc = MassConfig(z_g=variant["z_g"], **variant.get("mass", {}))
+        a = analyse(hull, st, mc, source=variant["name"])
+        res = {}
+        lam = a.wavelength
+        for comp in ("M", "V2", "V3"):
+            H = np.abs(a.loads.total("crossdeck_midpoint", comp))
+            i = int(np.argmax(H))
+            res[f"peak_{comp}"] = float(H[i])
+            res[f"lambda_peak_{comp}"] = float(lam[i])
+        res["heave_period"] = float(a.motions.natural_periods.get("heave", float("nan")))
+        res["roll_period"] = float(a.motions.natural_periods.get("roll", float("nan")))
+        res["displacement"] = float(a.hydrostatics.displacement)
+        seas = [SeaState(**s) for s in variant.get("sea_states", [])]
+        stats = load_statistics(a, seas) if seas else {}
+        res["significant"] = {lbl: {c: float(per["crossdeck_midpoint"][c].significant_amplitude) for c in ("M", "V2", "V3")}
+                              for lbl, per in stats.items()}
+        res["resonances"] = [{"omega": r.omega, "q_factor": r.q_factor} for r in a.resonances]
+        out["results"] = res
+    except Exception as exc:  # a failed variant is a recorded result, not a crash
+        out["error"] = f"{type(exc).__name__}: {exc}"
+        out["traceback"] = traceback.format_exc(limit=6)
+    return out
+
+
+@contextlib.contextmanager
+def _blas_single():
+    keys = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+    old = {k: os.environ.get(k) for k in keys}
+    try:
+        for k in keys:
+            os.environ[k] = "1"
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def run_sweep(spec: SweepSpec, out_dir, *, workers: int | None = None, scheduler: str | None = None,
+              dask_workers: int | None = None, callback=None) -> list:
+    """Evaluate every variant (cached ones are read back) and write the table.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    out_dir : path-like
+        Receives ``cache/``, ``sweep.csv``, ``sweep.h5`` and ``tradeoff.png``.
+    workers : int, optional
+        Local processes (default: the CPU count).
+    scheduler : str, optional
+        Address of a running dask.distributed scheduler.
+    dask_workers : int, optional
+        Start a dask LocalCluster with this many single-threaded workers.
+    callback : callable, optional
+        ``callback(done, total)``.
+
+    Returns
+    -------
+    list of dict, one per variant, in the spec's order.
+    """
+    out_dir = Path(out_dir)
+    cache = out_dir / "cache"
+    cache.mkdir(parents=True, exist_ok=True)
+    keys = [variant_hash(v) for v in spec.variants]
+    results: dict[str, dict] = {}
+    todo = []
+    for k, v in zip(keys, spec.variants):
+        f = cache / f"{k}.json"
+        if f.exists():
+            try:
+                results[k] = json.loads(f.read_text(encoding="utf-8"))
+                results[k]["cached"] = True
+                continue
+            except (OSError, ValueError):
+                LOG.warning("unreadable cache entry %s: evaluating again", f)
+        todo.append((k, v))
+    done = len(results)
+    total = len(keys)
+    if callback:
+        callback(done, total)
+
+    def store(k, res):
+        nonlocal done
+        res["hash"] = k
+        write_text_atomic(cache / f"{k}.json", json.dumps(res, indent=1))
+        results[k] = res
+        done += 1
+        if callback:
+            callback(done, total)
+
+    if todo:
+        if scheduler or dask_workers:
+            from distributed import Client, LocalCluster
+
+            with contextlib.ExitStack() as stack:
+                if scheduler:
+                    client = stack.enter_context(Client(scheduler))
+                else:
+                    stack.enter_context(_blas_single())
+                    cluster = stack.enter_context(LocalCluster(n_workers=int(dask_workers), threads_per_worker=1,
+                                                               processes=True, dashboard_address=None))
+                    client = stack.enter_context(Client(cluster))
+                futs = {client.submit(evaluate_variant, v, key=f"variant-{k}", pure=False): k for k, v in todo}
+                from distributed import as_completed as das_completed
+
+                for fut in das_completed(futs):
+                    store(futs[fut], fut.result())
+        else:
+            n = workers or os.cpu_count() or 1
+            if n == 1 or len(todo) == 1:
+                for k, v in todo:
+                    store(k, evaluate_variant(v))
+            else:
+                with _blas_single(), ProcessPoolExecutor(max_workers=min(n, len(todo)),
+                                                         mp_context=multiprocessing.get_context("spawn")) as pool:
+                    futs = {pool.submit(evaluate_variant, v): k for k, v in todo}
+                    for fut in as_completed(futs):
+                        store(futs[fut], fut.result())
+    rows = [results[k] for k in keys]
+    write_table(rows, out_dir, varied=spec.varied)
+    return rows
+
+
+def _flat(row: dict, varied) -> dict:
+    d = {"name": row.get("name"), "hash": row.get("hash"), "status": "failed" if "error" in row else "ok"}
+    for p in varied:
+        d[p] = row.get("inputs", {}).get("parameters", {}).get(p)
+    res = row.get("results", {})
+    for k in RESULT_KEYS:
+        d[k] = res.get(k)
+    for lbl, per in (res.get("significant") or {}).items():
+        for c, v in per.items():
+            d[f"sig_{c} [{lbl}]"] = v
+    d["error"] = row.get("error", "")
+    return d
+
+
+def write_table(rows, out_dir, *, varied=()) -> dict:
+    """Write the sweep table as CSV and HDF5, and the trade-off plots (atomic)."""
+    import h5py
+
+    out_dir = Path(out_dir)
+    flat = [_flat(r, varied) for r in rows]
+    cols = []
+    for d in flat:
+        for k in d:
+            if k not in cols:
+                cols.append(k)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=cols)
+    w.writeheader()
+    for d in flat:
+        w.writerow({k: ("" if d.get(k) is None else d.get(k)) for k in cols})
+    csv_path = write_text_atomic(out_dir / "sweep.csv", buf.getvalue())
+    h5_path = out_dir / "sweep.h5"
+    with atomic_path(h5_path) as tmp, h5py.File(tmp, "w") as f:
+        f.attrs["software"] = f"swath-fe {__version__}"
+        f.attrs["units"] = "SI, per unit wave amplitude: N (V2, V3), N m (M), m (lambda), s (periods), kg"
+        for k in cols:
+            vals = [d.get(k) for d in flat]
+            if all(isinstance(v, (int, float)) or v is None for v in vals):
+                f[k] = np.array([np.nan if v is None else v for v in vals], dtype=float)
+            else:
+                f[k] = np.array(["" if v is None else str(v) for v in vals], dtype=h5py.string_dtype())
+    plot = _tradeoff_plot(flat, varied, out_dir / "tradeoff.png")
+    return {"csv": csv_path, "hdf5": h5_path, "plot": plot}
+
+
+def _tradeoff_plot(flat, varied, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ok = [d for d in flat if d["status"] == "ok"]
+    if not ok:
+        return None
+    xs = list(varied) or ["displacement"]
+    ys = ["peak_M", "peak_V2", "heave_period", "roll_period"]
+    fig, axes = plt.subplots(len(ys), len(xs), figsize=(4 * len(xs), 2.6 * len(ys)), squeeze=False)
+    for j, xk in enumerate(xs):
+        for i, yk in enumerate(ys):
+            ax = axes[i, j]
+            x = np.array([d.get(xk) for d in ok], dtype=float)
+            y = np.array([d.get(yk) for d in ok], dtype=float)
+            ax.plot(x, y, "o")
+            ax.set_xlabel(f"{xk} [m]" if xk != "displacement" else "displacement [kg]")
+            ax.set_ylabel(yk + (" [s]" if "period" in yk else " [N m]" if yk == "peak_M" else " [N]"))
+            ax.grid(alpha=0.3)
+    fig.suptitle("Design spiral: midpoint load peaks and natural periods per unit wave amplitude")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    return path
