@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml plugins/pyproject.toml
 	@touch $(STAMP)
 
 run: $(STAMP)
-	$(PY) examples/section_example.py --out out/section
+	$(VENV)/bin/swath-fe run examples/swath4.toml --out out/swath4
 
 test: $(STAMP)
 	$(PY) -m pytest -m "not slow"

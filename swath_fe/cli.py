@@ -494,6 +494,32 @@ def cmd_plugins(args) -> int:
     return EXIT_OK
 
 
+def cmd_sweep(args) -> int:
+    from swath_fe.sweep import load_sweep, run_sweep
+
+    try:
+        spec = load_sweep(args.sweep)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from exc
+    out = Path(args.out) if args.out else Path("out") / (Path(args.sweep).stem + "_sweep")
+    progress = _Progress(not args.quiet)
+    try:
+        rows = run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler, dask_workers=args.dask_workers,
+                         callback=progress)
+    finally:
+        progress.close()
+    ok = [r for r in rows if "error" not in r]
+    print(f"{'variant':<40} {'peak M [N m]':>14} {'peak V2 [N]':>13} {'T heave [s]':>11} {'T roll [s]':>10}  status")
+    for r in rows:
+        res = r.get("results", {})
+        status = "cached" if r.get("cached") else ("failed: " + r["error"] if "error" in r else "ok")
+        print(f"{str(r.get('name'))[:40]:<40} {_fmt(res.get('peak_M')):>14} {_fmt(res.get('peak_V2')):>13} "
+              f"{_fmt(res.get('heave_period')):>11} {_fmt(res.get('roll_period')):>10}  {status}")
+    print(f"{len(ok)} of {len(rows)} variants evaluated; table in {out / 'sweep.csv'} and {out / 'sweep.h5'}, "
+          f"trade-off plots in {out / 'tradeoff.png'}")
+    return EXIT_OK if ok else EXIT_RUNTIME
+
+
 # --------------------------------------------------------------------------
 # Argument parsing and error display
 # --------------------------------------------------------------------------
@@ -549,6 +575,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="translation in m after scaling (default: 0 0 0)")
     s.add_argument("--draft", type=float, help="waterline height above the mesh's z = 0, m (default: as meshed)")
     s.set_defaults(func=cmd_sections)
+
+    sw = sub.add_parser("sweep", parents=[common], help="evaluate the hull variants of a design spiral",
+                        description="Evaluate every variant of SWEEP (generator parameters and/or hull files; see "
+                                    "swath_fe.sweep), in a local process pool or on Dask; finished variants are "
+                                    "cached by content hash; failures are recorded; writes DIR/sweep.csv, "
+                                    "DIR/sweep.h5 and DIR/tradeoff.png.")
+    sw.add_argument("sweep", metavar="SWEEP", help="sweep file (TOML)")
+    sw.add_argument("--out", metavar="DIR", help="output directory (default: out/<sweep name>_sweep)")
+    sw.add_argument("--workers", metavar="N", type=int, help="local processes (default: the CPU count)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="address of a dask.distributed scheduler")
+    sw.add_argument("--dask-workers", metavar="N", type=int, help="start a dask LocalCluster with N workers")
+    sw.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
 
     pl = sub.add_parser("plugins", parents=[common], help="list the installed exporters",
                         description="List the exporter plugins (entry-point group swath_fe.exporters).")

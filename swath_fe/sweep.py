@@ -40,6 +40,7 @@ import logging
 import multiprocessing
 import os
 import traceback
+import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, fields
 from pathlib import Path
@@ -201,10 +202,14 @@ def evaluate_variant(variant: dict) -> dict:
         res["roll_period"] = float(a.motions.natural_periods.get("roll", float("nan")))
         res["displacement"] = float(a.hydrostatics.displacement)
         seas = [SeaState(**s) for s in variant.get("sea_states", [])]
-        stats = load_statistics(a, seas) if seas else {}
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            stats = load_statistics(a, seas) if seas else {}
+        notes = sorted({str(w.message) for w in caught})
         res["significant"] = {lbl: {c: float(per["crossdeck_midpoint"][c].significant_amplitude) for c in ("M", "V2", "V3")}
                               for lbl, per in stats.items()}
         res["resonances"] = [{"omega": r.omega, "q_factor": r.q_factor} for r in a.resonances]
+        res["notes"] = list(a.notes) + notes
         out["results"] = res
     except Exception as exc:  # a failed variant is a recorded result, not a crash
         out["error"] = f"{type(exc).__name__}: {exc}"
