@@ -71,11 +71,15 @@ class LoadCaseStageResult:
         One per case: ``{"case": name, **Equilibrium.to_dict()}``.
     manifest : pathlib.Path or None
         The exporters' manifest.json.
+    design_picture : tuple or None
+        (TargetMesh, (n_faces,) pressure, label) of the design case, pictured
+        in the HTML report.
     """
 
     computed: bool = False
     equilibrium_residuals: tuple = ()
     manifest: Path | None = None
+    design_picture: tuple | None = None  # (TargetMesh, face pressures, label) for the report
 
 
 def load_case_stage(analysis, config, out_dir: Path) -> LoadCaseStageResult:
@@ -420,8 +424,16 @@ def cmd_run(args) -> int:
                         overrides=overrides)
     validate_summary(doc)
     path = write_text_atomic(out_dir / SUMMARY_NAME, json.dumps(doc, indent=2, allow_nan=False) + "\n")
+    from swath_fe.report import write_report
+    from swath_fe.results_io import write_results_hdf5
+
+    results = write_results_hdf5(analysis, out_dir / "results.h5", source=str(cfg.path))
+    report = write_report(analysis, out_dir / "report.html", summary=doc, design_case=load_cases.design_picture,
+                          title=f"swath-fe: {cfg.path.name}")
     print(format_summary_table(doc))
     print(f"summary: {path}")
+    print(f"results: {results}")
+    print(f"report:  {report}")
     return EXIT_OK
 
 

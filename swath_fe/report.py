@@ -1,0 +1,209 @@
+"""Self-contained HTML run report with embedded PNG figures.
+
+:func:`write_report` draws the sections, the motion RAOs, the load transfer
+functions at the three standard cuts (near-trapped gap resonances marked),
+the significant amplitudes against Hs, and, when a design load case with
+face pressures is given, a picture of the wetted-surface pressure; every
+figure is a base64 PNG inside one HTML file (no external files).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import logging
+from pathlib import Path
+
+import numpy as np
+
+from ._io import write_text_atomic
+
+LOG = logging.getLogger(__name__)
+
+
+def _png(fig) -> str:
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    plt.close(fig)
+    return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _mark_resonances(ax, analysis):
+    for r in analysis.resonances:
+        x = r.wavelength / analysis.b_m
+        if analysis.lambda_over_bm.min() <= x <= analysis.lambda_over_bm.max():
+            ax.axvline(x, color="r", lw=0.7, alpha=0.6)
+
+
+def figure_sections(analysis) -> str:
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    xs = np.array([s.x for s in analysis.stations])
+    cmap = plt.get_cmap("viridis")
+    span = max(np.ptp(xs), 1e-9)
+    for st in analysis.stations:
+        col = cmap((st.x - xs.min()) / span)
+        for c in st.all_contours:
+            c = np.asarray(c)
+            ax.plot(c[:, 0], c[:, 1], color=col, lw=0.8)
+            if st.mirror:
+                ax.plot(-c[:, 0], c[:, 1], color=col, lw=0.8)
+    ax.axhline(0, color="b", lw=0.6)
+    ax.axhline(analysis.settings.neutral_axis_height, color="k", ls="--", lw=0.6, label="cross-deck neutral axis")
+    ax.set_aspect("equal")
+    ax.set_xlabel("y [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_title(f"{len(analysis.stations)} wet stations (colour: x from aft to fore)")
+    ax.legend(loc="lower right", fontsize=8)
+    return _png(fig)
+
+
+def figure_motions(analysis) -> str:
+    import matplotlib.pyplot as plt
+
+    m = analysis.motions
+    lam = analysis.lambda_over_bm
+    K = 2 * np.pi / analysis.wavelength
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
+    for ax, (mode, scale, label) in zip(axes, (("heave", 1.0, "heave / A"), ("sway", 1.0, "sway / A"),
+                                               ("roll", None, "roll / (K A)"))):
+        y = np.abs(m[mode]) / (K if scale is None else scale)
+        ax.plot(lam, y, label="strip 3D")
+        ax.plot(lam, np.abs(analysis.motions_2d[mode]) / (K if scale is None else scale), "--", label="2D model")
+        _mark_resonances(ax, analysis)
+        ax.set_xlabel("wavelength / B_m")
+        ax.set_ylabel(label)
+        ax.set_xscale("log")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Motion RAOs in beam waves (red: 2D near-trapped gap resonances)")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def figure_loads(analysis) -> str:
+    import matplotlib.pyplot as plt
+
+    lam = analysis.lambda_over_bm
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+    for ax, comp, unit in zip(axes, ("M", "V2", "V3"), ("N m", "N", "N")):
+        for cut in ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline"):
+            ax.plot(lam, np.abs(analysis.loads.total(cut, comp)), label=cut.replace("_", " "))
+        _mark_resonances(ax, analysis)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wavelength / B_m")
+        ax.set_ylabel(f"|{comp}| per m of wave amplitude [{unit}]")
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Cross-structure load transfer functions, integrated over the length")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def figure_significant(analysis) -> str:
+    import matplotlib.pyplot as plt
+
+    from .statistics import significant_amplitude_vs_hs
+
+    import warnings
+
+    hs = np.linspace(1.0, 10.0, 10)
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for ax, comp, unit in zip(axes, ("M", "V2", "V3"), ("N m", "N", "N")):
+            for cut in ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline"):
+                ax.plot(hs, significant_amplitude_vs_hs(analysis, hs, cut=cut, component=comp), label=cut.replace("_", " "))
+            ax.set_xlabel("significant wave height Hs [m]")
+            ax.set_ylabel(f"significant {comp} [{unit}]")
+            ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Significant amplitudes (2 sqrt m0) in Pierson-Moskowitz seas")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def figure_pressure(mesh, pressure, title) -> str:
+    """Wetted-surface pressure of a load case: faces coloured by pressure."""
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(9, 5))
+    ax = fig.add_subplot(projection="3d")
+    polys = []
+    vals = []
+    k = 0
+    for ctype, conn in mesh.cells:
+        for face in conn:
+            polys.append(mesh.points[face])
+            vals.append(pressure[k])
+            k += 1
+    vals = np.asarray(vals)
+    lim = np.max(np.abs(vals)) or 1.0
+    cmap = plt.get_cmap("coolwarm")
+    col = Poly3DCollection(polys, facecolors=cmap(0.5 + 0.5 * vals / lim), edgecolor="none")
+    ax.add_collection3d(col)
+    pts = mesh.points
+    for i, setter in enumerate((ax.set_xlim, ax.set_ylim, ax.set_zlim)):
+        setter(pts[:, i].min(), pts[:, i].max())
+    ax.set_box_aspect(np.ptp(pts, axis=0) + 1e-9)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(-lim, lim))
+    fig.colorbar(sm, ax=ax, shrink=0.6, label="pressure [Pa] (positive into the hull)")
+    ax.set_title(title)
+    return _png(fig)
+
+
+def write_report(analysis, path, *, summary: dict | None = None, design_case=None, title: str = "swath-fe run") -> Path:
+    """Write the HTML report.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    path : path-like
+    summary : dict, optional
+        The run's summary.json content (peaks, natural periods, statistics).
+    design_case : (TargetMesh, (n_faces,) pressure, str) or None
+        A load case to picture.
+    """
+    figs = [("Sections", figure_sections(analysis)), ("Motions", figure_motions(analysis)),
+            ("Loads", figure_loads(analysis)), ("Irregular seas", figure_significant(analysis))]
+    if design_case is not None:
+        mesh, p, label = design_case
+        figs.append(("Design load case: wetted-surface pressure", figure_pressure(mesh, p, label)))
+    rows = []
+    if summary:
+        for loc, comps in summary.get("loads", {}).items():
+            for comp, d in comps.items():
+                rows.append(f"<tr><td>{html.escape(loc)}</td><td>{comp}</td><td>{d.get('peak', float('nan')):.4g}</td>"
+                            f"<td>{d.get('lambda_over_bm_peak', float('nan')):.3g}</td></tr>")
+    nat = analysis.motions.natural_periods
+    res = "".join(f"<li>lambda/B_m = {r.wavelength / analysis.b_m:.3f}, omega = {r.omega:.5f} rad/s, Q = {r.q_factor:.3g} "
+                  f"({r.symmetry})</li>" for r in analysis.resonances) or "<li>none found</li>"
+    notes = "".join(f"<li>{html.escape(n)}</li>" for n in analysis.notes) or "<li>none</li>"
+    body = [f"<h1>{html.escape(title)}</h1>",
+            f"<p>Displacement {analysis.hydrostatics.displacement:.4g} kg, GM<sub>T</sub> {analysis.hydrostatics.gm_t:.3g} m, "
+            f"B<sub>m</sub> {analysis.b_m:.3g} m, {len(analysis.stations)} stations, {analysis.omega.size} frequencies. "
+            f"Natural periods: heave {nat.get('heave', float('nan')):.3g} s, roll {nat.get('roll', float('nan')):.3g} s, "
+            f"pitch {nat.get('pitch', float('nan')):.3g} s.</p>",
+            "<p>Conventions: x forward, y to port, z up; x(t) = Re[X e<sup>-i&omega;t</sup>]; beam waves travelling "
+            "toward +y, phases relative to the crest at y = 0; loads per metre of wave amplitude.</p>",
+            "<h2>Near-trapped gap resonances (2D)</h2><ul>" + res + "</ul>"]
+    if rows:
+        body.append("<h2>Load peaks</h2><table><tr><th>location</th><th>component</th><th>peak [N, N m]</th>"
+                    "<th>&lambda;/B<sub>m</sub></th></tr>" + "".join(rows) + "</table>")
+    for name, b64 in figs:
+        body.append(f"<h2>{html.escape(name)}</h2><img alt='{html.escape(name)}' src='data:image/png;base64,{b64}'/>")
+    body.append("<h2>Notes</h2><ul>" + notes + "</ul>")
+    doc = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>" + html.escape(title) + "</title><style>"
+           "body{font-family:sans-serif;max-width:1150px;margin:auto;padding:1em}img{max-width:100%}"
+           "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}"
+           "</style></head><body>" + "\n".join(body) + "</body></html>\n")
+    return write_text_atomic(path, doc)
