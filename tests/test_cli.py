@@ -85,7 +85,10 @@ def test_run_writes_a_schema_valid_summary(tmp_path, twin_stl, capsys):
     assert code == 0, err
     doc = json.loads((out_dir / "summary.json").read_text())
     jsonschema.Draft202012Validator(SUMMARY_SCHEMA).validate(doc)
-    assert [p.name for p in out_dir.iterdir()] == ["summary.json"]  # atomic: no temporary left, no fake exports
+    # atomic: no temporary left behind, and no exports the run did not make
+    assert sorted(p.name for p in out_dir.iterdir()) == ["report.html", "results.h5", "summary.json"]
+    html = (out_dir / "report.html").read_text()
+    assert html.count("data:image/png;base64,") >= 4 and "src='http" not in html  # self-contained
 
     assert doc["software"] == {"name": "swath-fe", "version": __version__}
     assert doc["inputs"]["config"] == str(cfg.resolve())
@@ -228,7 +231,7 @@ def test_help_lists_the_subcommands(capsys):
     assert code == 0
     for name in ("run", "validate", "sections", "plugins"):
         assert name in out
-    assert "sweep" not in out
+    assert "sweep" in out
 
 
 # ---------------------------------------------------------------- plugins, sections
