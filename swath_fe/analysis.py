@@ -10,8 +10,11 @@ lambda / B_m = 2 .. 100 (B_m: maximum beam of one demihull section, the
 report's abscissa), then adapted: the near-trapped gap resonances of the
 representative (largest) section are located with
 :func:`swath_fe.hydro.resonance.find_resonances` and each gets points across
-its width, and every sharp peak of the cross-deck midpoint loads is refined
-until its location is converged to 1 % (see :func:`refine_peaks`).
+its width; then the midpoint loads of both models are refined where they
+change by more than 20 % between neighbouring points or peak sharply (see
+:func:`refine_peaks`), solving only the added frequencies.  The report's 2D
+model is the largest section with the equivalent length that preserves the
+displacement.
 """
 
 from __future__ import annotations
@@ -150,34 +153,86 @@ def _sections(stations, n_panels):
     return out
 
 
-def _run(stations, sections, omega, settings, mass_cfg, hydro, source, callback):
+def _solve(stations, sections, omega, settings, callback):
     x = np.array([s.x for s in stations])
     dx = np.array([s.dx for s in stations])
-    strips = solve_stations(sections, x, dx, omega, workers=settings.workers, callback=callback,
-                            rho=settings.rho, g=settings.g, gap_damping=settings.gap_damping)
+    return solve_stations(sections, x, dx, omega, workers=settings.workers, callback=callback,
+                          rho=settings.rho, g=settings.g, gap_damping=settings.gap_damping)
+
+
+def _downstream(stations, strips, settings, mass_cfg, hydro, source):
+    x = np.array([s.x for s in stations])
+    dx = np.array([s.dx for s in stations])
     layouts = [section_layout(st.contours, st.area, st.mirror) for st in stations]
     ship = build_ship_mass(layouts, x, dx, mass_cfg, displacement=hydro.displacement, x_b=hydro.lcb,
                            h=settings.neutral_axis_height, rho=settings.rho, source=source)
     mot = solve_strip(strips, ship, volume_zb=hydro.volume * hydro.vcb)
     loads = cut_loads(strips.solutions, ship.sections, mot, x=x, dx=dx, cuts=settings.cuts)
-    return strips, ship, mot, loads
+    return ship, mot, loads
 
 
-def refine_peaks(omega, response, *, rel_tol=0.01, max_new=40):
-    """Frequencies to add around the sharp peaks of |response| (n_omega,).
+def _model_2d(stations, strips, ship, hydro, rep, settings):
+    sm2 = ship.sections[rep]
+    length_eq = hydro.volume / stations[rep].area
+    mot2 = solve_2d(strips.solutions[rep], sm2, length=length_eq)
+    loads2 = cut_loads([strips.solutions[rep]], [sm2], mot2, length=length_eq, cuts=settings.cuts)
+    return mot2, loads2
 
-    A peak (local maximum of a sampled magnitude) is sharp when its
-    neighbours on the grid are below half of it; it gets points at a quarter
-    of the local spacing on either side.  Returns the new frequencies.
-    """
+
+def refine_peaks(omega, response, *, jump: float = 0.2, max_new: int = 40):
+    """Frequencies to add where a sampled magnitude |response| (n_omega,) is
+    not resolved: midpoints of intervals over which it changes by more than
+    ``jump`` of the larger end, and quarter-spacing points around every local
+    maximum whose neighbours fall below half of it.  Returns the new
+    frequencies (at most ``max_new``, the largest changes first)."""
     omega = np.asarray(omega)
-    mag = np.abs(response)
-    new = []
+    mag = np.abs(np.asarray(response))
+    scored = []
+    for i in range(omega.size - 1):
+        big = max(mag[i], mag[i + 1], 1e-300)
+        ch = abs(mag[i + 1] - mag[i]) / big
+        if ch > jump:
+            scored.append((ch * big, 0.5 * (omega[i] + omega[i + 1])))
     for i in range(1, omega.size - 1):
         if mag[i] >= mag[i - 1] and mag[i] >= mag[i + 1] and min(mag[i - 1], mag[i + 1]) < 0.5 * mag[i]:
             h = 0.25 * min(omega[i + 1] - omega[i], omega[i] - omega[i - 1])
-            new.extend([omega[i] - h, omega[i] + h])
-    return np.array(sorted(new)[:max_new])
+            scored += [(mag[i], omega[i] - h), (mag[i], omega[i] + h)]
+    scored.sort(key=lambda t: -t[0])
+    return np.array(sorted({w for _, w in scored[:max_new]}))
+
+
+def narrow_peaks(omega, response, resonances=(), *, ratio: float = 0.5) -> list:
+    """Sharp local maxima of |response| the grid does not resolve.
+
+    A peak whose neighbours are both below ``ratio`` of it is fitted with a
+    Lorentzian |H|^2 = a / ((w - w0)^2 + G^2) through its three samples; the
+    quality factor is w0 / (2 G).  Peaks within ten half-widths of a known
+    resonance are skipped (they are resolved and reported there).
+
+    Returns
+    -------
+    list of dict with omega, q_factor, peak
+    """
+    omega = np.asarray(omega)
+    mag2 = np.abs(np.asarray(response)) ** 2
+    out = []
+    for i in range(1, omega.size - 1):
+        if not (mag2[i] >= mag2[i - 1] and mag2[i] >= mag2[i + 1]):
+            continue
+        if max(mag2[i - 1], mag2[i + 1]) >= ratio**2 * mag2[i]:
+            continue
+        if any(abs(omega[i] - r.omega) < 10 * r.half_width for r in resonances):
+            continue
+        # 1/|H|^2 is a parabola in w for a Lorentzian.
+        c = np.polyfit(omega[i - 1:i + 2], 1.0 / mag2[i - 1:i + 2], 2)
+        if c[0] <= 0:
+            continue
+        w0 = -c[1] / (2 * c[0])
+        g2 = (np.polyval(c, w0)) / c[0]
+        if g2 <= 0:
+            continue
+        out.append({"omega": float(w0), "q_factor": float(w0 / (2 * math.sqrt(g2))), "peak": float(np.sqrt(mag2[i]))})
+    return out
 
 
 def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, source: str = "hull",
@@ -235,30 +290,32 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
                  if omega.min() < r.omega < omega.max()]
         if extra:
             omega = np.unique(np.concatenate([omega] + extra))
-    strips, ship, mot, loads = _run(stations, sections, omega, settings, mass_cfg, hydro, source, callback)
+    strips = _solve(stations, sections, omega, settings, callback)
+    ship, mot, loads = _downstream(stations, strips, settings, mass_cfg, hydro, source)
+    mot2, loads2 = _model_2d(stations, strips, ship, hydro, rep, settings)
     if settings.adapt and settings.omega is None:
-        # Refine the sharp peaks of the midpoint loads until their locations
-        # move by less than 1 % between passes.
+        # Resolve the transfer functions of the midpoint loads (strip and 2D
+        # models): points where they change fast or peak sharply, until no
+        # interval changes by more than 20 % (at most four passes), solving
+        # only the new frequencies.  Resonances already have their points.
         for _ in range(3):
-            new = []
-            for comp in ("V2", "M"):
-                new.append(refine_peaks(omega, loads.total("crossdeck_midpoint", comp)))
-            new = np.concatenate(new)
-            new = new[~np.isin(np.round(new, 12), np.round(omega, 12))]
+            cand = [refine_peaks(omega, L.total("crossdeck_midpoint", comp), max_new=8)
+                    for L in (loads, loads2) for comp in ("M", "V2")]
+            new = np.unique(np.concatenate(cand))
+            near_res = np.zeros(new.size, dtype=bool)
+            for r in resonances:
+                near_res |= np.abs(new - r.omega) < 10 * r.half_width
+            new = new[~near_res & ~np.isin(np.round(new, 12), np.round(omega, 12))]
             if new.size == 0:
                 break
-            old_peak = omega[np.argmax(np.abs(loads.total("crossdeck_midpoint", "M")))]
-            omega = np.unique(np.concatenate([omega, new]))
-            strips, ship, mot, loads = _run(stations, sections, omega, settings, mass_cfg, hydro, source, callback)
-            peak = omega[np.argmax(np.abs(loads.total("crossdeck_midpoint", "M")))]
-            if abs(peak - old_peak) < 0.01 * peak:
-                break
-    # The report's 2D model: the largest section, with the equivalent length
-    # that preserves the displacement.
-    sm2 = ship.sections[rep]
-    length_eq = hydro.volume / stations[rep].area
-    mot2 = solve_2d(strips.solutions[rep], sm2, length=length_eq)
-    loads2 = cut_loads([strips.solutions[rep]], [sm2], mot2, length=length_eq, cuts=settings.cuts)
+            strips = strips.merged(_solve(stations, sections, new, settings, callback))
+            omega = strips.omega
+            ship, mot, loads = _downstream(stations, strips, settings, mass_cfg, hydro, source)
+            mot2, loads2 = _model_2d(stations, strips, ship, hydro, rep, settings)
+    narrow = narrow_peaks(omega, loads.total("crossdeck_midpoint", "M"), resonances)
+    for pk in narrow:
+        notes.append(f"narrow peak of the midpoint M at {pk['omega']:.5g} rad/s (Q ~ {pk['q_factor']:.3g}), not "
+                     "resolved by the grid: a near-trapped 2D gap resonance of another station")
     notes.extend(ship.notes)
     notes.extend(mot.notes)
     return Analysis(hull=hull, hydrostatics=hydro, stations=stations, strips=strips, mass=ship, motions=mot,

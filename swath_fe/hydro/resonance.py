@@ -202,12 +202,31 @@ def find_resonances(
         lams = [tr.eig(w) for w in grid]
         mins = np.array([np.min(np.abs(l)) for l in lams])
         scale = np.median([np.median(np.abs(l)) for l in lams])
-        cand = [k for k in range(len(grid)) if (k == 0 or mins[k] <= mins[k - 1]) and (k == len(grid) - 1 or mins[k] < mins[k + 1])]
+        # Candidates: (a) local minima of min |lambda| over the scan; (b) any
+        # of the few smallest eigenvalue branches whose linear extrapolation
+        # between neighbouring scan points crosses zero nearby (a sharp mode
+        # can hide behind another small eigenvalue at the scan points).
+        starts = []
+        for k in range(len(grid)):
+            if (k == 0 or mins[k] <= mins[k - 1]) and (k == len(grid) - 1 or mins[k] < mins[k + 1]):
+                starts.append((grid[k], lams[k][np.argmin(np.abs(lams[k]))]))
+        for k in range(len(grid) - 1):
+            la_all, lb_all = lams[k], lams[k + 1]
+            for la in la_all[np.argsort(np.abs(la_all))[:6]]:
+                lb = lb_all[np.argmin(np.abs(lb_all - la))]
+                if lb == la:
+                    continue
+                wstar = grid[k] - la * dw / (lb - la)
+                if grid[k] - 0.5 * dw <= wstar.real <= grid[k + 1] + 0.5 * dw and abs(wstar.imag) < dw:
+                    starts.append((float(wstar.real), la + (lb - la) * (wstar.real - grid[k]) / dw))
+        starts.sort(key=lambda t: t[0])
         poles = []
-        for k in cand:
-            lam0 = lams[k][np.argmin(np.abs(lams[k]))]
+        for w_start, lam_guess in starts:
+            if any(abs(w_start - p.real) < 1e-3 * dw for p in poles):
+                continue
             try:
-                wp = _refine(tr, grid[k], lam0, 0.5 * dw)
+                lam0 = tr.nearest(w_start, lam_guess)
+                wp = _refine(tr, w_start, lam0, 0.25 * dw)
             except (np.linalg.LinAlgError, ValueError, FloatingPointError):
                 continue
             if not (lo - dw <= wp.real <= hi + dw) or not np.isfinite(wp):

@@ -131,6 +131,20 @@ class SectionSolution:
     options: dict = field(default_factory=dict)
     segments: tuple = ()
 
+    _PER_OMEGA = ("omega", "wavenumber", "added_mass", "damping", "excitation", "excitation_haskind",
+                  "froude_krylov", "pressure", "radiated_amplitude", "diffraction_amplitude")
+
+    def merged(self, other: "SectionSolution") -> "SectionSolution":
+        """This solution and another of the same section at other frequencies,
+        on the union of the frequency grids (sorted)."""
+        from dataclasses import replace
+
+        w = np.concatenate([self.omega, other.omega])
+        order = np.argsort(w, kind="stable")
+        keep = np.concatenate([[True], np.diff(w[order]) > 0])
+        idx = order[keep]
+        return replace(self, **{k: np.concatenate([getattr(self, k), getattr(other, k)])[idx] for k in self._PER_OMEGA})
+
     @property
     def potential(self) -> np.ndarray:
         """(n_omega, 5, n_panels) complex: phi = p / (i w rho), m^2/s per unit amplitude."""

@@ -58,6 +58,19 @@ class StripSolution:
     n_unique: int
     options: dict = field(default_factory=dict)
 
+    def merged(self, other: "StripSolution") -> "StripSolution":
+        """Union with the same stations solved at other frequencies."""
+        from dataclasses import replace
+
+        sols = []
+        cache = {}
+        for a, b in zip(self.solutions, other.solutions):
+            key = (id(a), id(b))
+            if key not in cache:  # identical sections stay shared
+                cache[key] = a.merged(b)
+            sols.append(cache[key])
+        return replace(self, solutions=tuple(sols), omega=sols[0].omega)
+
     def stack(self, name: str) -> np.ndarray:
         """Stack a per-section array attribute: (n_st, ...)."""
         return np.stack([getattr(s, name) for s in self.solutions])

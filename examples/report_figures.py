@@ -1,0 +1,597 @@
+"""Figures analogous to DTNSRDC 77-0061 (Curphey & Lee 1977), Figs. 2-23, and a summary.
+
+Usage::
+
+    python examples/report_figures.py --out out/figures [--ships swath_cva swath1 swath4]
+
+For each ship the strip-model analysis (:func:`swath_fe.analysis.analyse`) runs
+once; a short explicit-frequency run (no adaptation) adds a low-frequency tail
+down to ``--omega-min`` so that the Pierson-Moskowitz statistics at large Hs
+and the long-period roll resonance are inside the grid.  Then:
+
+* ``<ship>_<M|V2|V3>_midpoint.png``: amplitude (left scale by the ship weight,
+  right scale by rho g ...; theory.md section 6) and phase (deg, relative to the
+  crest at the centreline) at the cross-deck midpoint, strip-wise 3D and the
+  report's 2D model (Figs. 2-7, 10-12, 17-19);
+* ``<ship>_motions.png``: heave / A, roll / (K A), sway / A (Figs. 8-9, 14-16);
+* ``<ship>_M_three_locations.png``: M at the midpoint, the deck/strut
+  junction and the strut at the waterline (Fig. 13 is SWATH 4's);
+* ``<ship>_M_decomposition.png``: Froude-Krylov, restrained body
+  (incident + diffracted) and total (Fig. 23 is SWATH CVA's);
+* ``significant_amplitudes_pm.png``: significant amplitudes of M, V2, V3
+  against Hs in Pierson-Moskowitz seas for all ships (Figs. 20-22);
+* ``summary.txt`` and ``summary.json``: the closing metrics of
+  :func:`swath_fe.report_scales.closing_metrics`.
+
+Near-trapped gap resonances (2D modes of the representative section, found by
+:func:`swath_fe.hydro.resonance.find_resonances`) are drawn as red dotted lines
+with their Q on every transfer-function plot.  They are real solutions of the
+2D problem but are damped in reality by 3D leakage and viscosity, so the
+spectral statistics drop the samples within a few widths of them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+if str(HERE.parent) not in sys.path:
+    sys.path.insert(0, str(HERE.parent))
+
+SHIPS = {
+    "swath_cva": "swath_cva.toml",
+    "swath1": "swath1.toml",
+    "swath4": "swath4.toml",
+}
+MID = "crossdeck_midpoint"
+CUT_LABELS = {
+    "crossdeck_midpoint": "cross-deck midpoint",
+    "crossdeck_strut_junction": "cross-deck / strut junction",
+    "strut_waterline": "strut at the waterline",
+}
+COMP_NAMES = {"M": "transverse bending moment M", "V2": "transverse force (sideload) V2",
+              "V3": "vertical shear V3"}
+LEFT_LABEL = {"M": r"$|M| / (\Delta A)$", "V2": r"$|V_2| / (\Delta A / L)$", "V3": r"$|V_3| / (\Delta A / L)$"}
+RIGHT_LABEL = {"M": r"$|M| / (\rho g A_p d A)$", "V2": r"$|V_2| / (\rho g A_p A)$",
+               "V3": r"$|V_3| / (\rho g A_w A)$"}
+X_MAX_LOADS = 60.0
+N_WIDTHS = 5.0
+RES_LABEL = "2D near-trapped gap mode (Q)"
+
+
+# ---------------------------------------------------------------------------
+# Running the analyses
+# ---------------------------------------------------------------------------
+
+
+class ShipResult:
+    """One ship's analysis plus the low-frequency tail, concatenated for plotting."""
+
+    def __init__(self, key, analysis, tail, cfg):
+        from swath_fe.report_scales import ReportScales, closing_metrics, overall_beam
+
+        self.key = key
+        self.a = analysis
+        self.tail = tail
+        self.cfg = cfg
+        self.ref = cfg.get("reference", {})
+        self.name = self.ref.get("name", key)
+        self.g = analysis.settings.g
+        self.scales = ReportScales.from_analysis(analysis, reference=self.ref or None)
+        self.b_m = analysis.b_m
+        self.b_overall = overall_beam(analysis.stations)
+        self.metrics = closing_metrics(analysis, reference=self.ref or None, scales=self.scales, n_widths=N_WIDTHS)
+        parts = [tail, analysis] if tail is not None else [analysis]
+        self.omega = np.concatenate([p.omega for p in parts])
+        order = np.argsort(self.omega)
+        self.omega = self.omega[order]
+        self._order = order
+        self._parts = parts
+        self.lob = 2 * np.pi * self.g / self.omega**2 / self.b_m
+
+    def _cat(self, fn):
+        return np.concatenate([fn(p) for p in self._parts])[self._order]
+
+    def load(self, cut, comp, model="strip"):
+        attr = "loads" if model == "strip" else "loads_2d"
+        return self._cat(lambda p: getattr(p, attr).total(cut, comp))
+
+    def sources(self, cut, comp, model="strip"):
+        attr = "loads" if model == "strip" else "loads_2d"
+        keys = getattr(self.a, attr).by_source(cut, comp).keys()
+        return {k: self._cat(lambda p, k=k: getattr(p, attr).by_source(cut, comp)[k]) for k in keys}
+
+    def motion(self, mode, model="strip"):
+        attr = "motions" if model == "strip" else "motions_2d"
+        return self._cat(lambda p: getattr(p, attr)[mode])
+
+
+def run_ship(key, omega_min, tail=True):
+    from swath_fe.analysis import analyse, load_example
+
+    cfg_path = HERE / SHIPS[key]
+    hull, settings, mass_cfg, cfg = load_example(cfg_path)
+    t0 = time.perf_counter()
+    a = analyse(hull, settings, mass_cfg, source=str(cfg_path))
+    t1 = time.perf_counter()
+    tail_a = None
+    w_lo = float(a.omega.min())
+    if tail and omega_min < 0.98 * w_lo:
+        n = max(4, int(math.ceil(math.log(w_lo / omega_min) / 0.05)))
+        w = list(np.geomspace(omega_min, w_lo, n + 1)[:-1])
+        # Resolve a natural frequency that falls below the main grid.
+        for model in (a.motions, a.motions_2d):
+            for mode in ("heave", "roll"):
+                t = model.natural_periods.get(mode, float("nan"))
+                if math.isfinite(t) and omega_min < 2 * np.pi / t < w_lo:
+                    wn = 2 * np.pi / t
+                    w += list(wn * (1 + np.array([-0.04, -0.02, -0.01, -0.005, 0.0, 0.005, 0.01, 0.02, 0.04])))
+        w = np.unique(np.array([v for v in w if omega_min <= v < w_lo * 0.999]))
+        _, s2, _, _ = load_example(cfg_path, omega=w, adapt=False)
+        tail_a = analyse(hull, s2, mass_cfg, source=str(cfg_path))
+    t2 = time.perf_counter()
+    print(f"{key}: analysis {t1 - t0:.1f} s ({a.omega.size} frequencies), tail {t2 - t1:.1f} s "
+          f"({0 if tail_a is None else tail_a.omega.size} frequencies)", flush=True)
+    return ShipResult(key, a, tail_a, cfg)
+
+
+# ---------------------------------------------------------------------------
+# Plot helpers
+# ---------------------------------------------------------------------------
+
+
+def phase_deg(h, x):
+    """Phase in degrees, wrapped to +-180 deg about the long-wave value (rounded to 90 deg)."""
+    ph = np.degrees(np.angle(h))
+    c = 90.0 * round(float(ph[np.argmax(x)]) / 90.0)
+    return (ph - c + 180.0) % 360.0 - 180.0 + c, c
+
+
+def _with_breaks(x, y):
+    """Insert NaN where a wrapped phase jumps by more than 180 deg."""
+    y = np.asarray(y, dtype=float)
+    idx = np.flatnonzero(np.abs(np.diff(y)) > 180.0) + 1
+    return np.insert(np.asarray(x, dtype=float), idx, np.nan), np.insert(y, idx, np.nan)
+
+
+def mark_resonances(ax, ship, *, annotate=True, x_max=None):
+    """Red dotted lines at the 2D near-trapped gap resonances, annotated with Q."""
+    first = True
+    for k, r in enumerate(sorted(ship.a.resonances, key=lambda r: r.omega)):
+        x = 2 * np.pi * ship.g / r.omega**2 / ship.b_m
+        if x_max is not None and x > x_max:
+            continue
+        ax.axvline(x, color="tab:red", ls=":", lw=1.0, label=RES_LABEL if first else None)
+        first = False
+        if annotate:
+            ax.annotate(f"Q={r.q_factor:.1e}\n({r.symmetry})", xy=(x, 1.0), xycoords=("data", "axes fraction"),
+                        xytext=(2, -2 - 22 * k), textcoords="offset points", fontsize=7, color="tab:red",
+                        ha="left", va="top")
+
+
+def mark_natural(ax, ship, modes=("heave", "roll"), x_max=None):
+    """Lines at the natural periods (heave dash-dot, roll dashed): grey strip 3D, tan 2D."""
+    styles = {"heave": "-.", "roll": "--"}
+    for mot, tag, color in ((ship.a.motions, "strip 3D", "0.45"), (ship.a.motions_2d, "2D", "burlywood")):
+        for mode in modes:
+            t = mot.natural_periods.get(mode, float("nan"))
+            if not math.isfinite(t):
+                continue
+            x = ship.g * t**2 / (2 * np.pi) / ship.b_m
+            if x_max is not None and x > x_max:
+                continue
+            ax.axvline(x, color=color, ls=styles[mode], lw=0.9,
+                       label=f"{mode} natural, {tag} (T = {t:.1f} s)")
+
+
+def robust_top(ship, x, curves, x_max):
+    """Upper y-limit ignoring the samples next to the 2D near-trapped gap modes."""
+    from swath_fe.report_scales import resonance_mask
+
+    keep = ~resonance_mask(_omega_of(ship, x), ship.a.resonances, N_WIDTHS)
+    keep &= x <= x_max
+    top = max(float(np.nanmax(np.abs(c)[keep])) for c in curves)
+    return 1.12 * top
+
+
+def _omega_of(ship, lob):
+    return np.sqrt(2 * np.pi * ship.g / (np.asarray(lob) * ship.b_m))
+
+
+def overall_axis(ax, ship):
+    f = ship.b_m / ship.b_overall
+    sec = ax.secondary_xaxis("top", functions=(lambda x: x * f, lambda x: x / f))
+    sec.set_xlabel(r"$\lambda / B_{overall}$  (overall beam %.1f m)" % ship.b_overall, fontsize=8)
+    sec.tick_params(labelsize=8)
+    return sec
+
+
+def right_axis(ax, factor, label):
+    sec = ax.secondary_yaxis("right", functions=(lambda y: y * factor, lambda y: y / factor))
+    sec.set_ylabel(label)
+    return sec
+
+
+def save(fig, path):
+    from swath_fe._io import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return path
+
+
+def _xlab(ship):
+    return r"wavelength / max. demihull beam  $\lambda/B_m$  ($B_m$ = %.2f m)" % ship.b_m
+
+
+# ---------------------------------------------------------------------------
+# Figures
+# ---------------------------------------------------------------------------
+
+
+def fig_midpoint_component(ship, comp, out):
+    import matplotlib.pyplot as plt
+
+    s = ship.scales
+    lsc = s.left(comp)
+    keep = ship.lob <= X_MAX_LOADS * 1.02
+    x = ship.lob[keep]
+    h3 = ship.load(MID, comp)[keep]
+    h2 = ship.load(MID, comp, "2d")[keep]
+    fig, (ax, axp) = plt.subplots(2, 1, figsize=(9, 8.2), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    ax.plot(x, np.abs(h3) / lsc, "-", color="tab:blue", lw=1.6, label="strip-wise 3D")
+    ax.plot(x, np.abs(h2) / lsc, "--", color="tab:orange", lw=1.3, label="2D model (largest section x equiv. length)")
+    mark_resonances(ax, ship, x_max=X_MAX_LOADS)
+    mark_natural(ax, ship, x_max=X_MAX_LOADS)
+    ax.set_ylabel(LEFT_LABEL[comp] + "   (left scale)")
+    right_axis(ax, s.right_over_left(comp), RIGHT_LABEL[comp] + "   (right scale)")
+    ax.set_ylim(0, robust_top(ship, x, [h3 / lsc, h2 / lsc], X_MAX_LOADS))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    overall_axis(ax, ship)
+    d = s.d
+    ax.set_title(f"{ship.name}: amplitude and phase of the {COMP_NAMES[comp]}\n"
+                 f"at the cross-deck midpoint, regular beam waves (L = {s.length:.1f} m LOA, "
+                 f"d = H/2 + h = {d:.2f} m)", fontsize=10)
+    p3, c = phase_deg(h3, x)
+    xs, ps = _with_breaks(x, p3)
+    axp.plot(xs, ps, "-", color="tab:blue", lw=1.3, label="strip-wise 3D")
+    p2 = (np.degrees(np.angle(h2)) - c + 180.0) % 360.0 - 180.0 + c
+    xs, ps = _with_breaks(x, p2)
+    axp.plot(xs, ps, "--", color="tab:orange", lw=1.1, label="2D model")
+    mark_resonances(axp, ship, annotate=False, x_max=X_MAX_LOADS)
+    axp.set_ylabel("phase (deg)\nre. wave crest at centreline")
+    axp.set_ylim(c - 185, c + 185)
+    axp.set_yticks(np.arange(c - 180, c + 181, 90))
+    axp.grid(alpha=0.3)
+    axp.set_xlabel(_xlab(ship))
+    axp.set_xlim(0, X_MAX_LOADS)
+    fig.tight_layout()
+    return save(fig, out / f"{ship.key}_{comp}_midpoint.png")
+
+
+def fig_motions(ship, out):
+    import matplotlib.pyplot as plt
+    from swath_fe.report_scales import heave_nondim, roll_nondim
+
+    x = ship.lob
+    x_max = max(X_MAX_LOADS, min(1.25 * ship.metrics.get("roll_lambda_over_bm", 0.0) if
+                                 math.isfinite(ship.metrics.get("roll_lambda_over_bm", float("nan"))) else 0.0, 200.0))
+    keep = x <= x_max * 1.02
+    fig, axs = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
+    rows = [
+        ("heave", r"heave / A", lambda h, w: heave_nondim(h)),
+        ("roll", r"roll / (K A)   (K A = wave slope)", lambda h, w: roll_nondim(h, w, ship.g)),
+        ("sway", r"sway / A", lambda h, w: heave_nondim(h)),
+    ]
+    for ax, (mode, lab, f) in zip(axs, rows):
+        c3 = np.abs(f(ship.motion(mode), ship.omega))[keep]
+        c2 = np.abs(f(ship.motion(mode, "2d"), ship.omega))[keep]
+        ax.plot(x[keep], c3, "-", color="tab:blue", lw=1.5, label="strip-wise 3D")
+        ax.plot(x[keep], c2, "--", color="tab:orange", lw=1.2, label="2D model")
+        ax.set_ylim(0, robust_top(ship, x[keep], [c3, c2], x_max))
+        mark_resonances(ax, ship, annotate=(mode == "heave"), x_max=x_max)
+        mark_natural(ax, ship, x_max=x_max)
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    top = overall_axis(axs[0], ship)
+    np2 = ship.a.motions_2d.natural_periods
+    np3 = ship.a.motions.natural_periods
+    axs[0].set_title(f"{ship.name}: motions in regular beam waves (zero speed)\n"
+                     f"natural periods: heave {np3['heave']:.2f} s strip / {np2['heave']:.2f} s 2D "
+                     f"(Table 4: {ship.ref.get('heave_period', float('nan')):.2f} s); "
+                     f"roll {np3['roll']:.1f} s strip / {np2['roll']:.1f} s 2D", fontsize=10)
+    top.set_xlabel(top.get_xlabel())
+    axs[-1].set_xlabel(_xlab(ship))
+    axs[-1].set_xlim(0, x_max)
+    fig.tight_layout()
+    return save(fig, out / f"{ship.key}_motions.png")
+
+
+def fig_three_locations(ship, out):
+    import matplotlib.pyplot as plt
+
+    s = ship.scales
+    rl = ship.metrics.get("roll_lambda_over_bm", float("nan"))
+    x_max = max(X_MAX_LOADS, min(1.25 * rl, 200.0)) if math.isfinite(rl) else X_MAX_LOADS
+    keep = ship.lob <= x_max * 1.02
+    x = ship.lob[keep]
+    fig, ax = plt.subplots(figsize=(9, 6))
+    colors = {"crossdeck_midpoint": "tab:blue", "crossdeck_strut_junction": "tab:green", "strut_waterline": "tab:purple"}
+    styles = {"crossdeck_midpoint": "-", "crossdeck_strut_junction": ":", "strut_waterline": "--"}
+    curves = []
+    for cut in CUT_LABELS:
+        c3 = np.abs(ship.load(cut, "M"))[keep] / s.left("M")
+        c2 = np.abs(ship.load(cut, "M", "2d"))[keep] / s.left("M")
+        curves += [c3, c2]
+        ax.plot(x, c3, styles[cut], color=colors[cut], lw=1.7, label=f"{CUT_LABELS[cut]} (strip 3D)")
+        ax.plot(x, c2, styles[cut], color=colors[cut], lw=0.8, alpha=0.6, label=f"{CUT_LABELS[cut]} (2D model)")
+    mark_resonances(ax, ship, x_max=x_max)
+    mark_natural(ax, ship, x_max=x_max)
+    ax.set_ylabel(LEFT_LABEL["M"] + "   (left scale)")
+    right_axis(ax, s.right_over_left("M"), RIGHT_LABEL["M"] + "   (right scale)")
+    ax.set_ylim(0, robust_top(ship, x, curves, x_max))
+    ax.set_xlim(0, x_max)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper right", ncol=1)
+    overall_axis(ax, ship)
+    ax.set_xlabel(_xlab(ship))
+    ax.set_title(f"{ship.name}: transverse bending moment at three locations, regular beam waves\n"
+                 "(cf. report Fig. 13; roll resonance shows off the midpoint only)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, out / f"{ship.key}_M_three_locations.png")
+
+
+def fig_decomposition(ship, out):
+    import matplotlib.pyplot as plt
+
+    s = ship.scales
+    keep = ship.lob <= X_MAX_LOADS * 1.02
+    x = ship.lob[keep]
+    src = ship.sources(MID, "M")
+    fk = src["incident"]
+    restrained = src["incident"] + src["diffracted"]
+    total = sum(src.values())
+    fig, ax = plt.subplots(figsize=(9, 6))
+    ax.plot(x, np.abs(fk)[keep] / s.left("M"), "--", color="tab:gray", lw=1.5,
+            label="undisturbed incident wave (Froude-Krylov)")
+    ax.plot(x, np.abs(restrained)[keep] / s.left("M"), "-", color="tab:green", lw=1.5,
+            label="incident + diffracted wave (restrained body)")
+    ax.plot(x, np.abs(total)[keep] / s.left("M"), "-", color="tab:blue", lw=2.0,
+            label="total (restrained body + motion)")
+    ax.plot(x, np.abs(src["heave"])[keep] / s.left("M"), ":", color="tab:orange", lw=1.3,
+            label="heave contribution alone")
+    mark_resonances(ax, ship, x_max=X_MAX_LOADS)
+    mark_natural(ax, ship, modes=("heave",), x_max=X_MAX_LOADS)
+    ax.set_ylabel(LEFT_LABEL["M"] + "   (left scale)")
+    right_axis(ax, s.right_over_left("M"), RIGHT_LABEL["M"] + "   (right scale)")
+    ax.set_ylim(0, robust_top(ship, x, [np.abs(c)[keep] / s.left("M") for c in (fk, restrained, total)],
+                              X_MAX_LOADS))
+    ax.set_xlim(0, X_MAX_LOADS)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    overall_axis(ax, ship)
+    ax.set_xlabel(_xlab(ship))
+    ax.set_title(f"{ship.name}: decomposition of the midpoint bending moment (strip-wise 3D)\n"
+                 "(cf. report Fig. 23)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, out / f"{ship.key}_M_decomposition.png")
+
+
+def significant_amplitudes(ship, hs):
+    """{comp: (significant amplitudes (k,), max energy fraction outside the grid)}."""
+    from swath_fe.report_scales import resonance_mask
+    from swath_fe.spectra import PiersonMoskowitz, SpectralGridWarning, significant_amplitude_vs_hs
+
+    keep = ~resonance_mask(ship.omega, ship.a.resonances, N_WIDTHS)
+    w = ship.omega[keep]
+    res = {}
+    outside = np.array([PiersonMoskowitz(float(h)).energy_fraction_outside(float(w[0]), float(w[-1])) for h in hs])
+    for comp in ("M", "V2", "V3"):
+        H = ship.load(MID, comp)[keep]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SpectralGridWarning)
+            sweep = significant_amplitude_vs_hs(w, H, PiersonMoskowitz, hs, interpolation="pchip")
+        res[comp] = sweep.significant_amplitude
+    return res, outside
+
+
+def fig_significant(ships, out, hs):
+    import matplotlib.pyplot as plt
+
+    fig, axs = plt.subplots(2, 3, figsize=(14, 8.5))
+    units = {"M": ("MN m", 1e6), "V2": ("MN", 1e6), "V3": ("MN", 1e6)}
+    markers = {"swath_cva": "o", "swath1": "s", "swath4": "^"}
+    table = {}
+    for ship in ships:
+        sig, outside = significant_amplitudes(ship, hs)
+        table[ship.key] = {"hs": list(map(float, hs)), **{k: list(map(float, v)) for k, v in sig.items()},
+                           "wave_energy_outside_grid": list(map(float, outside)),
+                           "max_wave_energy_outside_grid": float(outside.max())}
+        bad = outside > 0.05
+        delta1 = 0.5 * ship.scales.weight  # demihull weight
+        for j, comp in enumerate(("M", "V2", "V3")):
+            u, f = units[comp]
+            mk = markers.get(ship.key, "o")
+            nd = delta1 * ship.scales.d if comp == "M" else delta1
+            for i, sc in ((0, f), (1, nd)):
+                ln, = axs[i, j].plot(hs, sig[comp] / sc, "-" + mk, ms=4, label=ship.name)
+                if bad.any():
+                    axs[i, j].plot(hs[bad], sig[comp][bad] / sc, mk, ms=7, mfc="white", mec=ln.get_color())
+    for j, comp in enumerate(("M", "V2", "V3")):
+        u, _ = units[comp]
+        axs[0, j].set_title(f"significant amplitude of {comp} at the cross-deck midpoint", fontsize=10)
+        axs[0, j].set_ylabel(f"significant amplitude of {comp} ({u})")
+        nd = r"$\Delta_1 d$" if comp == "M" else r"$\Delta_1$"
+        axs[1, j].set_ylabel(f"significant {comp} / {nd}")
+        for i in range(2):
+            axs[i, j].set_xlabel("significant wave height Hs (m)")
+            axs[i, j].grid(alpha=0.3)
+            axs[i, j].plot([], [], "o", ms=7, mfc="white", mec="k", label="> 5 % of wave energy outside grid")
+            axs[i, j].legend(fontsize=7)
+            axs[i, j].set_ylim(bottom=0)
+            axs[i, j].set_xlim(0, hs[-1])
+            sec = axs[i, j].secondary_xaxis("top", functions=(lambda x: x / 0.3048, lambda x: x * 0.3048))
+            sec.set_xlabel("Hs (ft)", fontsize=8)
+    fig.suptitle("Significant amplitudes (2 sqrt(m0)) in Pierson-Moskowitz beam seas, strip-wise 3D "
+                 "(cf. report Figs. 20-22)\n"
+                 r"lower row: $\Delta_1$ = demihull weight, d = H/2 + h; samples within "
+                 f"{N_WIDTHS:g} widths of 2D near-trapped gap modes dropped; open markers: grid truncates "
+                 "> 5 % of the wave energy (short waves)", fontsize=10)
+    fig.tight_layout()
+    save(fig, out / "significant_amplitudes_pm.png")
+    return table
+
+
+# ---------------------------------------------------------------------------
+# Summary
+# ---------------------------------------------------------------------------
+
+SUMMARY_ROWS = [
+    ("B_m (demihull max beam), m", "b_m", "{:.2f}"),
+    ("B_overall, m", "b_overall", "{:.2f}"),
+    ("d = H/2 + h, m", "d_half_draft_plus_h", "{:.2f}"),
+    ("V2 diffraction peak, lambda/B_m (strip)", "peak_V2_lambda_over_bm", "{:.2f}"),
+    ("V2 diffraction peak, lambda/B_m (2D)", "peak_V2_lambda_over_bm_2d", "{:.2f}"),
+    ("M diffraction peak, lambda/B_m (strip)", "peak_M_lambda_over_bm", "{:.2f}"),
+    ("M diffraction peak, lambda/B_m (2D)", "peak_M_lambda_over_bm_2d", "{:.2f}"),
+    ("M peak, lambda/B_overall (strip)", "peak_M_lambda_over_boverall", "{:.2f}"),
+    ("V2 peak, lambda/B_overall (strip)", "peak_V2_lambda_over_boverall", "{:.2f}"),
+    ("restrained-body M peak, lambda/B_m (strip)", "peak_M_restrained_lambda_over_bm", "{:.2f}"),
+    ("restrained-body M peak, lambda/B_overall", "peak_M_restrained_lambda_over_boverall", "{:.2f}"),
+    ("restrained-body M peak, lambda/B_m (2D)", "peak_M_restrained_lambda_over_bm_2d", "{:.2f}"),
+    ("|M|/|V2| at M peak, m (strip)", "M_over_V2_at_M_peak", "{:.2f}"),
+    ("  ... / (H/2 + h) (strip)", "M_over_V2_over_d", "{:.3f}"),
+    ("  ... / (H/2 + h) (2D)", "M_over_V2_over_d_2d", "{:.3f}"),
+    ("  restrained body: M/V2/(H/2+h) (strip)", "M_over_V2_over_d_restrained", "{:.3f}"),
+    ("  restrained body: M/V2/(H/2+h) (2D)", "M_over_V2_over_d_restrained_2d", "{:.3f}"),
+    ("|V2|/|V3| at M peak (strip)", "V2_over_V3_at_M_peak", "{:.1f}"),
+    ("|V2|/|V3| at M peak (2D)", "V2_over_V3_at_M_peak_2d", "{:.1f}"),
+    ("heave share |M_heave|/|M| at M peak", "heave_share_of_M_at_peak", "{:.2f}"),
+    ("peak M, right scale M/(rho g A_p d A)", "peak_M_right", "{:.3f}"),
+    ("peak V2, right scale V2/(rho g A_p A)", "peak_V2_right", "{:.3f}"),
+    ("peak M, left scale M/(Delta A)", "peak_M_left", "{:.4f}"),
+    ("heave period strip 3D, s", "heave_period", "{:.2f}"),
+    ("heave period 2D, s", "heave_period_2d", "{:.2f}"),
+    ("heave period Table 4, s", "heave_period_table4", "{:.2f}"),
+    ("heave natural lambda/B_m (strip)", "heave_lambda_over_bm", "{:.1f}"),
+    ("heave natural lambda/B_m (2D)", "heave_lambda_over_bm_2d", "{:.1f}"),
+    ("roll period strip 3D, s", "roll_period", "{:.2f}"),
+    ("roll period 2D, s", "roll_period_2d", "{:.2f}"),
+    ("roll natural lambda/B_m (strip)", "roll_lambda_over_bm", "{:.1f}"),
+]
+
+
+def summary_text(ships, sig_table):
+    names = [s.name for s in ships]
+    w0 = max(len(r[0]) for r in SUMMARY_ROWS) + 2
+    lines = ["Closing metrics (DTNSRDC 77-0061 section 7 checks), cross-deck midpoint, regular beam waves",
+             f"diffraction peaks located ignoring points within {N_WIDTHS:g} half-widths of the 2D near-trapped "
+             "gap resonances", "",
+             "".ljust(w0) + "".join(n.rjust(12) for n in names)]
+    for label, key, fmt in SUMMARY_ROWS:
+        vals = []
+        for s in ships:
+            v = s.metrics.get(key, float("nan"))
+            vals.append(fmt.format(v).rjust(12))
+        lines.append(label.ljust(w0) + "".join(vals))
+    lines.append("")
+    lines.append("2D near-trapped gap resonances of the representative section (lambda/B_m, Q, symmetry):")
+    for s in ships:
+        rs = ", ".join(f"{r['lambda_over_bm']:.2f} (Q={r['q_factor']:.2g}, {r['symmetry']})"
+                       for r in s.metrics["gap_resonances"]) or "none"
+        lines.append(f"  {s.name}: {rs}")
+    lines.append("")
+    lines.append("Significant amplitudes in Pierson-Moskowitz seas (strip 3D), MN m / MN:")
+    for s in ships:
+        t = sig_table[s.key]
+        for hs_pick in (3.0, 6.0, 9.0, 12.0):
+            if hs_pick in t["hs"]:
+                i = t["hs"].index(hs_pick)
+                lines.append(f"  {s.name:10s} Hs = {hs_pick:4.1f} m: M {t['M'][i] / 1e6:9.1f}   "
+                             f"V2 {t['V2'][i] / 1e6:7.2f}   V3 {t['V3'][i] / 1e6:7.2f}")
+        lines.append(f"  {s.name:10s} (largest PM energy fraction outside the grid: "
+                     f"{t['max_wave_energy_outside_grid']:.2%}, at Hs = {t['hs'][int(np.argmax(t['wave_energy_outside_grid']))]:g} m)")
+    lines.append("")
+    lines.append("Scales: L = length overall (the report's figures' convention; see swath_fe.report_scales), "
+                 "A_p = one demihull's side area, A_w = both struts' waterplane.")
+    for s in ships:
+        sc = s.scales
+        lines.append(f"  {s.name}: Delta = {sc.weight / 1e6:.2f} MN, L = {sc.length:.2f} m, "
+                     f"A_p = {sc.side_area:.1f} m^2, A_w = {sc.waterplane_area:.1f} m^2, d = {sc.d:.2f} m")
+    return "\n".join(lines) + "\n"
+
+
+def _jsonable(o):
+    if isinstance(o, dict):
+        return {k: _jsonable(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_jsonable(v) for v in o]
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, (np.floating, np.integer)):
+        return _jsonable(o.item())
+    return o
+
+
+def main(argv=None):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from swath_fe._io import write_text_atomic
+
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", default="out/figures", type=Path)
+    p.add_argument("--ships", nargs="+", default=list(SHIPS), choices=list(SHIPS))
+    p.add_argument("--hs", nargs=3, type=float, default=(1.0, 12.0, 0.5), metavar=("MIN", "MAX", "STEP"),
+                   help="Hs range for the Pierson-Moskowitz statistics, m")
+    p.add_argument("--omega-min", type=float, default=0.15,
+                   help="lowest frequency of the low-frequency tail run, rad/s")
+    p.add_argument("--no-tail", action="store_true", help="skip the low-frequency tail run")
+    args = p.parse_args(argv)
+    t0 = time.perf_counter()
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    ships = [run_ship(k, args.omega_min, tail=not args.no_tail) for k in args.ships]
+    written = []
+    for ship in ships:
+        for comp in ("M", "V2", "V3"):
+            written.append(fig_midpoint_component(ship, comp, out))
+        written.append(fig_motions(ship, out))
+        written.append(fig_three_locations(ship, out))
+        written.append(fig_decomposition(ship, out))
+    hs = np.arange(args.hs[0], args.hs[1] + 1e-9, args.hs[2])
+    sig = fig_significant(ships, out, hs)
+    written.append(out / "significant_amplitudes_pm.png")
+    text = summary_text(ships, sig)
+    write_text_atomic(out / "summary.txt", text)
+    payload = {
+        "source": "examples/report_figures.py",
+        "n_widths_excluded_around_gap_resonances": N_WIDTHS,
+        "length_convention": "overall",
+        "ships": {s.key: {"name": s.name, "metrics": s.metrics, "scales": s.scales.as_dict(),
+                          "natural_periods_strip": s.a.motions.natural_periods,
+                          "natural_periods_2d": s.a.motions_2d.natural_periods,
+                          "notes": list(s.a.notes), "significant_amplitudes_pm": sig[s.key]} for s in ships},
+    }
+    write_text_atomic(out / "summary.json", json.dumps(_jsonable(payload), indent=2) + "\n")
+    print(text)
+    print(f"wrote {len(written)} figures, summary.txt and summary.json to {out} in "
+          f"{time.perf_counter() - t0:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
