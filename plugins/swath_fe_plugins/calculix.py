@@ -10,6 +10,9 @@ Files, for ``basename = B``:
 * ``B_<case>.loads.inp`` per case -- ``*DLOAD, OP=NEW`` face pressures and
   ``*CLOAD, OP=NEW`` nodal forces (``OP=NEW`` so a step does not inherit the previous
   case's loads).
+* optional section cuts (``section_cuts``): an element-edge ``*SURFACE`` per cut plane
+  and ``*SECTION PRINT ... SOF, SOM`` in every step; :func:`read_ccx_sections` reads
+  the section force and moment back from the ``.dat`` file.
 
 Run it with ``ccx -i B`` inside the output directory (the includes are relative).
 
@@ -19,6 +22,17 @@ normals (same node order) point out of the hull and its ``face_pressure`` is
 positive INTO the hull, so the deck carries ``P = -face_pressure``.  (``*DSLOAD``
 with SPOS would have the opposite sign; it is not used.)  ``tests/test_calculix.py``
 proves this by running ccx: the support reactions equal minus the applied resultant.
+
+Section cuts.  ccx 2.20 expands S3/S4 shells into solid elements and integrates the
+stress over the expanded element faces of a ``*SURFACE``; an edge of a shell element is
+face ``S3`` (nodes 1-2), ``S4`` (2-3), ``S5`` (3-4 or 3-1 for S3) and ``S6`` (4-1).  The
+surface of a cut holds the edges lying in the cut plane of the elements on the side the
+plane normal points to, so SOF is the force the negative side exerts ON the positive
+side (checked by experiment on a cantilever strip: force exact to 5 digits, bending
+moment to 0.1 % with S4).  With S4R the expanded element has one integration point
+through the thickness and the plate-bending part of SOM is lost (measured: zero
+instead of F L on a cantilever), so cuts warn with ``quad_element='S4R'``; the
+membrane (in-plane) forces and their moments are still right.
 
 Why write the deck by hand: meshio's Abaqus writer maps quads to CAX4P and writes
 floats too long for ccx's ``*NODE`` reader (see the project's fe-notes).  Floats here
@@ -80,6 +94,16 @@ class CalculixExporter(Exporter):
         automatically among unloaded nodes, far apart and non-collinear).
     node_file : bool
         Add ``*NODE FILE`` U and ``*EL FILE`` S output to the .frd (default True).
+    section_cuts : dict of str -> dict, optional
+        Section-force output at cut planes, ``{name: {'point': (3,) m, 'normal': (3,),
+        'cells': optional face indices to search (default all), 'tol': optional m}}``.
+        The cut's surface is every element edge with both nodes within ``tol``
+        (default 1e-6 of the model size) of the plane, taken from the elements whose
+        centre lies on the side ``normal`` points to.  Each step prints
+        ``*SECTION PRINT, SURFACE=<NAME>, NAME=<NAME>_SP`` with SOF and SOM: the
+        force (and moment about the global origin) that the negative side exerts on
+        the positive side; read it with :func:`read_ccx_sections`.  The plane must
+        cut the mesh along element edges (no element may straddle it).
     """
 
     name = "calculix"
@@ -88,9 +112,14 @@ class CalculixExporter(Exporter):
 
     def export(self, case_set: LoadCaseSet, out_dir: Path, *, basename: str, thickness: float | None = None,
                material: Mapping[str, Any] | None = None, quad_element: str = "S4",
-               supports: Sequence[int] | None = None, node_file: bool = True) -> list[Path]:
+               supports: Sequence[int] | None = None, node_file: bool = True,
+               section_cuts: Mapping[str, Mapping[str, Any]] | None = None) -> list[Path]:
         if quad_element not in ("S4", "S4R"):
             raise ValueError(f"quad_element must be 'S4' or 'S4R', got {quad_element!r}")
+        cuts = section_cut_surfaces(case_set.mesh, section_cuts) if section_cuts else {}
+        if cuts and quad_element == "S4R":
+            LOG.warning("calculix: section cuts with S4R elements miss the plate-bending part of the "
+                        "section moment (one integration point through the thickness); use S4")
         out_dir = Path(out_dir)
         sup = choose_supports(case_set, nodes=supports)
         mat = _material_constants(case_set, material)
@@ -103,7 +132,8 @@ class CalculixExporter(Exporter):
         deck = out_dir / f"{basename}.inp"
         with atomic_path(deck) as tmp:
             tmp.write_text(self._deck_text(case_set, basename=basename, supports=sup, mat=mat,
-                                           thickness=thickness, quad_element=quad_element, node_file=node_file),
+                                           thickness=thickness, quad_element=quad_element, node_file=node_file,
+                                           cuts=cuts),
                            encoding="ascii")
         LOG.info("calculix deck %s: %d steps, supports at nodes %s", deck, len(case_set), sup.nodes)
         return [deck, *written]
@@ -130,7 +160,8 @@ class CalculixExporter(Exporter):
 
     @staticmethod
     def _deck_text(case_set: LoadCaseSet, *, basename: str, supports: Supports, mat: Mapping[str, float],
-                   thickness: float | None, quad_element: str, node_file: bool) -> str:
+                   thickness: float | None, quad_element: str, node_file: bool,
+                   cuts: Mapping[str, list[tuple[int, int]]] | None = None) -> str:
         mesh = case_set.mesh
         nid, eid = mesh.node_ids, mesh.element_ids
         # ccx reads at most 132 characters a line, comments included.
@@ -173,15 +204,78 @@ class CalculixExporter(Exporter):
               f"*NSET, NSET={SUPPORT_SET}", f"{nid[a]}, {nid[b]}, {nid[c]}", "*BOUNDARY"]
         for node, dofs in zip(supports.nodes, supports.dofs):
             L += [f"{nid[node]}, {d}, {d}" for d in dofs]
+        cuts = dict(cuts or {})
+        for name, faces in cuts.items():
+            if name in used:
+                raise ValueError(f"section cut {name!r} maps to the CalculiX name {name!r}, which is taken")
+            used.add(name)
+            L.append(f"*SURFACE, NAME={name}, TYPE=ELEMENT")
+            L += [f"{eid[f]}, S{edge + 3}" for f, edge in faces]
         for k, case in enumerate(case_set.cases):
             L += [f"** step {k + 1}: case {case.name}",
                   "*STEP", "*STATIC",
                   f"*INCLUDE, INPUT={loads_filename(basename, case.name)}",
                   f"*NODE PRINT, NSET={SUPPORT_SET}, TOTALS=YES", "RF"]
+            for name in cuts:
+                L += [f"*SECTION PRINT, SURFACE={name}, NAME={name[:76]}_SP", "SOF, SOM"]
             if node_file:
                 L += ["*NODE FILE", "U", "*EL FILE", "S"]
             L.append("*END STEP")
         return "\n".join(L) + "\n"
+
+
+def section_cut_surfaces(mesh: Any, section_cuts: Mapping[str, Mapping[str, Any]]) -> dict[str, list[tuple[int, int]]]:
+    """Element edges on each cut plane: ``{CCX_NAME: [(global face index, local edge), ...]}``.
+
+    Local edge ``k`` joins the face's nodes ``k`` and ``k + 1`` (cyclic), ccx face
+    ``S(k + 3)``.  Only faces whose centre lies on the side of the plane the normal
+    points to contribute, so the surface's outward normal is minus the plane normal.
+
+    Raises
+    ------
+    ValueError
+        If a cut finds no edge, a face straddles the plane, or a name is not usable.
+    """
+    pts = mesh.points
+    size = float(np.ptp(pts, axis=0).max()) or 1.0
+    centres = mesh.face_centres
+    out: dict[str, list[tuple[int, int]]] = {}
+    for raw_name, spec in dict(section_cuts).items():
+        name = _set_name(str(raw_name))
+        if not name or name in out:
+            raise ValueError(f"section cut name {raw_name!r} is empty or repeats (CalculiX name {name!r})")
+        spec = dict(spec)
+        unknown = set(spec) - {"point", "normal", "cells", "tol"}
+        if unknown:
+            raise TypeError(f"section cut {raw_name!r}: unknown keys {sorted(unknown)} (known: point, normal, cells, tol)")
+        c = np.asarray(spec["point"], dtype=float).reshape(3)
+        n = np.asarray(spec["normal"], dtype=float).reshape(3)
+        if not np.linalg.norm(n) > 0:
+            raise ValueError(f"section cut {raw_name!r}: normal must be nonzero")
+        n = n / np.linalg.norm(n)
+        tol = float(spec.get("tol", 1e-6 * size))
+        allowed = np.zeros(mesh.n_faces, dtype=bool)
+        allowed[np.asarray(spec["cells"], dtype=int) if spec.get("cells") is not None else slice(None)] = True
+        dist = (pts - c) @ n
+        on = np.abs(dist) <= tol
+        faces: list[tuple[int, int]] = []
+        for _, conn, sl in mesh.iter_blocks():
+            gidx = np.arange(sl.start, sl.stop)
+            d = dist[conn]
+            straddle = ((d > tol).any(axis=1) & (d < -tol).any(axis=1)) & allowed[gidx]
+            if straddle.any():
+                raise ValueError(f"section cut {raw_name!r}: {int(straddle.sum())} element(s) straddle the plane "
+                                 f"(first face {int(gidx[straddle][0])}); the cut must follow element edges")
+            side = ((centres[gidx] - c) @ n > tol) & allowed[gidx]
+            k = conn.shape[1]
+            for e in range(k):
+                hit = side & on[conn[:, e]] & on[conn[:, (e + 1) % k]]
+                faces += [(int(f), e) for f in gidx[hit]]
+        if not faces:
+            raise ValueError(f"section cut {raw_name!r}: no element edge lies in the plane through {c.tolist()} "
+                             f"with normal {n.tolist()}")
+        out[name] = sorted(faces)
+    return out
 
 
 def _material_constants(case_set: LoadCaseSet, overrides: Mapping[str, Any] | None) -> dict[str, float]:
@@ -293,4 +387,68 @@ def read_ccx_reactions(dat_path: str | Path, *, nset: str = SUPPORT_SET) -> dict
         i += 1
     if not out:
         raise ValueError(f"{dat_path}: no 'total force' block for set {nset}")
+    return out
+
+
+_SECTION_HEAD = re.compile(r"statistics for surface set (\S+) and time", re.IGNORECASE)
+
+
+def read_ccx_sections(dat_path: str | Path) -> dict[int, dict[str, dict[str, np.ndarray]]]:
+    """Section forces and moments of ``*SECTION PRINT`` (SOF, SOM) per step from a ``.dat`` file.
+
+    Returns
+    -------
+    dict of int -> dict of str -> dict
+        ``{step: {SURFACE: {'force': (3,) N, 'moment_origin': (3,) N m,
+        'centre': (3,) m, 'normal': (3,), 'moment_centre': (3,) N m}}}``, where the
+        force is the one the material outside the surface's elements exerts on them
+        (for a cut from :func:`section_cut_surfaces`: the negative side on the
+        positive side), ``moment_origin`` is about the global origin and
+        ``moment_centre`` about the surface's centre of gravity ``centre``.
+        The last increment of a step wins.
+
+    Raises
+    ------
+    ValueError
+        If the file holds no section statistics.
+    """
+    lines = Path(dat_path).read_text(errors="replace").splitlines()
+    out: dict[int, dict[str, dict[str, np.ndarray]]] = {}
+
+    def numbers_after(j: int, n: int) -> tuple[list[float], int]:
+        j += 1
+        while j < len(lines) and not lines[j].strip():
+            j += 1
+        vals = _floats(lines[j]) if j < len(lines) else []
+        if len(vals) < n:
+            raise ValueError(f"{dat_path}: cannot read {n} numbers after line {j}")
+        return vals[:n], j
+
+    i = 0
+    while i < len(lines):
+        m = _SECTION_HEAD.search(lines[i])
+        if not m:
+            i += 1
+            continue
+        step = _step_of(lines[i], dat_path)
+        name = m.group(1).upper()
+        rec: dict[str, np.ndarray] = {}
+        j = i + 1
+        while j < len(lines) and not _SECTION_HEAD.search(lines[j]) and "for set" not in lines[j]:
+            low = lines[j].lower()
+            if "total surface force" in low:
+                vals, j = numbers_after(j, 6)
+                rec["force"], rec["moment_origin"] = np.array(vals[:3]), np.array(vals[3:6])
+            elif "center of gravity and mean normal" in low:
+                vals, j = numbers_after(j, 6)
+                rec["centre"], rec["normal"] = np.array(vals[:3]), np.array(vals[3:6])
+            elif "moment about the center of gravity" in low:
+                vals, j = numbers_after(j, 3)
+                rec["moment_centre"] = np.array(vals)
+            j += 1
+        if "force" in rec:
+            out.setdefault(step, {})[name] = rec
+        i = j
+    if not out:
+        raise ValueError(f"{dat_path}: no section statistics (*SECTION PRINT) found")
     return out

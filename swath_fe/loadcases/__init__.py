@@ -26,3 +26,16 @@ __all__ = [
     "default_metadata",
     "equilibrium_residual",
 ]
+
+# Wave cases, pressure mapping and inertia loads, FE mesh readers.
+from swath_fe.loadcases.cases import WaveCase, design_wave, phase_set, regular_cases, response_at  # noqa: E402
+from swath_fe.loadcases.mapping import (  # noqa: E402
+    build_load_cases,
+    inertia_loads,
+    nodal_pressures,
+    pressure_transfer,
+)
+from swath_fe.loadcases.readers import read_target_mesh  # noqa: E402
+
+__all__ += ["WaveCase", "design_wave", "phase_set", "regular_cases", "response_at", "build_load_cases",
+            "inertia_loads", "nodal_pressures", "pressure_transfer", "read_target_mesh"]

@@ -1,0 +1,389 @@
+"""Wave-case definitions: regular waves, phase-resolved sets and design waves.
+
+A :class:`WaveCase` is one instant of one regular beam wave: frequency, amplitude and
+the **wave phase angle** ``theta = omega t`` at which the instantaneous loads are
+evaluated.  With the project's convention (theory.md section 1) every linear
+quantity is ``x(t) = Re[X exp(-i omega t)]``, so at the case's instant
+
+    x = Re[A X exp(-i theta)],          eta(y = 0) = A cos(theta),
+
+with ``X`` the transfer function per unit wave amplitude.  ``theta = 0`` is the wave
+crest at ``y = 0`` (the container's ``PHASE_REFERENCE``); ``theta = 90 deg`` is a
+quarter period later (the crest has moved to ``y = lambda / 4``).  A response is
+largest, ``A |X|``, at ``theta = arg(X)``: that is the phase a design wave records.
+
+Every case carries its full, JSON-serializable ``definition`` (type, omega,
+wavelength, amplitude, phase, and for design waves the target response, level, sea
+state, duration and statistics), which the load cases and the exporters' manifest
+keep verbatim.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+import numpy as np
+
+LOG = logging.getLogger(__name__)
+
+#: Points within this many half-widths (``-Im(pole)``) of a resonance of
+#: ``analysis.resonances`` are skipped by :func:`design_wave` unless asked for.
+RESONANCE_EXCLUSION_HALF_WIDTHS = 5.0
+
+PHASE_DEFINITION = ("theta = omega t in degrees at which the loads are evaluated: "
+                    "x = Re[A X exp(-i theta)]; theta = 0 is the wave crest at y = 0")
+
+
+def _json(d: dict, what: str) -> dict:
+    try:
+        return json.loads(json.dumps(d, allow_nan=False))
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{what} must be JSON-serializable with finite numbers: {exc}") from exc
+
+
+@dataclass(frozen=True)
+class WaveCase:
+    """One regular beam wave at one phase.
+
+    Attributes
+    ----------
+    name : str
+        Load-case name (letters, digits and ``_.+-``).
+    omega : float, rad/s
+    amplitude : float, m
+        Wave amplitude A (half the wave height).
+    phase_deg : float, deg
+        Wave phase angle ``theta = omega t`` at which the loads are evaluated:
+        ``x = Re[A X exp(-i theta)]``, 0 = wave crest at y = 0.
+    definition : dict
+        JSON-serializable full definition (``type``, ``omega``, ``wavelength``,
+        ``amplitude``/``wave_amplitude``, ``phase``/``phase_deg``, ``series``, ...).
+    """
+
+    name: str
+    omega: float
+    amplitude: float
+    phase_deg: float
+    definition: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for attr in ("omega", "amplitude", "phase_deg"):
+            v = getattr(self, attr)
+            try:
+                f = float(v)
+            except (TypeError, ValueError):
+                raise ValueError(f"wave case {self.name!r}: {attr} must be a number, got {v!r}") from None
+            if not math.isfinite(f):
+                raise ValueError(f"wave case {self.name!r}: {attr} must be finite, got {v!r}")
+            object.__setattr__(self, attr, f)
+        if self.omega <= 0:
+            raise ValueError(f"wave case {self.name!r}: omega must be > 0 rad/s, got {self.omega!r}")
+        if self.amplitude < 0:
+            raise ValueError(f"wave case {self.name!r}: amplitude must be >= 0 m, got {self.amplitude!r}")
+        d = _json(dict(self.definition), f"definition of wave case {self.name!r}")
+        d.setdefault("type", "regular_wave")
+        object.__setattr__(self, "definition", d)
+
+    @property
+    def theta(self) -> float:
+        """Phase angle in rad."""
+        return math.radians(self.phase_deg)
+
+    def wavelength(self, g: float = 9.81) -> float:
+        """Deep-water wavelength 2 pi g / omega^2, m."""
+        return 2 * math.pi * g / self.omega**2
+
+    def factor(self) -> complex:
+        """``A exp(-i theta)``: multiply a transfer function by it and take the real part."""
+        return self.amplitude * complex(math.cos(self.theta), -math.sin(self.theta))
+
+
+def _fmt(v: float) -> str:
+    s = f"{v:.5g}"
+    return s.replace("e+", "e").replace("e-0", "e-").replace("e0", "e")
+
+
+def _phase_label(p: float) -> str:
+    return f"{p:05.1f}".rstrip("0").rstrip(".") if p != int(p) else f"{int(p):03d}"
+
+
+def _omegas(omega, wavelength, g) -> np.ndarray:
+    if (omega is None) == (wavelength is None):
+        raise ValueError("give exactly one of omega (rad/s) or wavelength (m)")
+    vals = np.atleast_1d(np.asarray(omega if omega is not None else wavelength, dtype=float))
+    what = "omega" if omega is not None else "wavelength"
+    if vals.ndim != 1 or vals.size == 0:
+        raise ValueError(f"{what} must be a number or a 1-D sequence, got shape {vals.shape}")
+    bad = ~np.isfinite(vals) | (vals <= 0)
+    if bad.any():
+        raise ValueError(f"{what} must be finite and > 0; {what}[{int(np.argmax(bad))}] = {vals[bad][0]!r}")
+    return vals if omega is not None else np.sqrt(2 * np.pi * g / vals)
+
+
+def regular_cases(*, omega=None, wavelength=None, amplitude: float = 1.0, phases_deg: Sequence[float] = (0.0,),
+                  g: float = 9.81, name: str = "regular", series: bool | None = None) -> list[WaveCase]:
+    """Regular beam-wave cases for every frequency and phase.
+
+    Parameters
+    ----------
+    omega : float or sequence, rad/s
+    wavelength : float or sequence, m (deep water, ``omega = sqrt(2 pi g / lambda)``)
+        Exactly one of ``omega`` and ``wavelength``.
+    amplitude : float, m
+    phases_deg : sequence of float, deg
+        Phase angles ``theta = omega t`` (see the module docstring).
+    g : float, m/s^2
+    name : str
+        Name prefix: cases are ``{name}_w{omega}_p{phase}`` (``_w`` is dropped for a
+        single frequency, ``_p`` for a single phase).
+    series : bool, optional
+        Tag the cases of one frequency as a phase-resolved series (default: when
+        there is more than one phase).
+
+    Returns
+    -------
+    list of WaveCase
+    """
+    w_all = _omegas(omega, wavelength, g)
+    phases = [float(p) for p in np.atleast_1d(np.asarray(phases_deg, dtype=float))]
+    if not phases or not all(math.isfinite(p) for p in phases):
+        raise ValueError(f"phases_deg must be a non-empty sequence of finite numbers, got {phases_deg!r}")
+    amplitude = float(amplitude)
+    if not (math.isfinite(amplitude) and amplitude >= 0):
+        raise ValueError(f"amplitude must be finite and >= 0 m, got {amplitude!r}")
+    series = len(phases) > 1 if series is None else bool(series)
+    out = []
+    for w in w_all:
+        lam = 2 * math.pi * g / w**2
+        stem = name if w_all.size == 1 else f"{name}_w{_fmt(w)}"
+        for p in phases:
+            cname = stem if len(phases) == 1 else f"{stem}_p{_phase_label(p)}"
+            d = {
+                "type": "regular_wave",
+                "omega": float(w),
+                "wavelength": lam,
+                "wave_period": 2 * math.pi / w,
+                "amplitude": amplitude,
+                "wave_amplitude": amplitude,
+                "phase": p,
+                "phase_deg": p,
+                "phase_definition": PHASE_DEFINITION,
+                "heading": "beam seas, waves travelling toward +y",
+                "heading_deg": 90.0,
+                "given": "omega" if omega is not None else "wavelength",
+            }
+            if series:
+                d["series"] = stem
+            out.append(WaveCase(cname, float(w), amplitude, p, d))
+    return out
+
+
+def phase_set(omega=None, wavelength=None, *, amplitude: float = 1.0, step_deg: float = 30.0, g: float = 9.81,
+              name: str = "phase") -> list[WaveCase]:
+    """A phase-resolved set: the phases ``0, step, ..., < 360`` deg (default 0..330 by 30).
+
+    Parameters as in :func:`regular_cases`; every case carries ``series`` (one per
+    frequency) so that the exporters can animate the set over phase.
+    """
+    step = float(step_deg)
+    if not (math.isfinite(step) and 0 < step <= 360):
+        raise ValueError(f"step_deg must be in (0, 360], got {step_deg!r}")
+    n = int(math.floor(360.0 / step + 1e-9))
+    phases = [k * step for k in range(n) if k * step < 360.0 - 1e-9]
+    return regular_cases(omega=omega, wavelength=wavelength, amplitude=amplitude, phases_deg=phases, g=g,
+                         name=name, series=True)
+
+
+# --------------------------------------------------------------------------------------
+# Design waves
+# --------------------------------------------------------------------------------------
+def _loads_of(analysis, model: str):
+    if model == "strip":
+        return analysis.loads
+    if model == "2d":
+        return analysis.loads_2d
+    raise ValueError(f"model must be 'strip' or '2d', got {model!r}")
+
+
+def response_at(analysis, omega, *, cut: str = "crossdeck_midpoint", component: str = "M",
+                model: str = "strip") -> np.ndarray:
+    """(n,) complex: a cut load's transfer function at any frequencies, exactly.
+
+    The stations are re-solved at ``omega`` with the analysis' settings and mass
+    (:func:`swath_fe.hydro.strips.solve_stations`, then :func:`swath_fe.motions.solve_strip`
+    or :func:`~swath_fe.motions.solve_2d` and :func:`swath_fe.loads.cut_loads`): no
+    interpolation in frequency.
+    """
+    from .mapping import frequency_data  # local: mapping imports this module
+
+    fd = frequency_data(analysis, omega, model=model, with_loads=True)
+    return fd.loads.total(cut, component)
+
+
+def _peak(omega: np.ndarray, mag: np.ndarray, allowed: np.ndarray) -> tuple[float, int, bool]:
+    """Grid maximum of ``mag`` over ``allowed`` points and its parabolic refinement."""
+    if not allowed.any():
+        raise ValueError("no frequency left to search: every grid point is within the resonance exclusion")
+    i = int(np.argmax(np.where(allowed, mag, -np.inf)))
+    if 0 < i < omega.size - 1 and allowed[i - 1] and allowed[i + 1]:
+        x = omega[i - 1:i + 2]
+        y = mag[i - 1:i + 2]
+        # Vertex of the parabola through the three samples (non-uniform grid).
+        d1 = (y[1] - y[0]) / (x[1] - x[0])
+        d2 = (y[2] - y[1]) / (x[2] - x[1])
+        c2 = (d2 - d1) / (x[2] - x[0])
+        if c2 < 0:
+            w = 0.5 * (x[0] + x[1]) - d1 / (2 * c2)
+            w = float(np.clip(w, x[0], x[2]))
+            return w, i, True
+    return float(omega[i]), i, False
+
+
+def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "M", level: float | None = None,
+                sea_state=None, model: str = "strip", include_resonances: bool = False,
+                resonance_half_widths: float = RESONANCE_EXCLUSION_HALF_WIDTHS, name: str | None = None) -> WaveCase:
+    """The regular wave that produces a target response level at its peak frequency.
+
+    1. **Frequency**: the maximum of ``|H(omega)|`` of the cut load on the analysis'
+       grid, refined by the vertex of the parabola through it and its two
+       neighbours.  Grid points within ``resonance_half_widths`` half-widths
+       (``-Im(pole)``) of a near-trapped 2D gap resonance in ``analysis.resonances``
+       are skipped: such peaks are real solutions of the 2D problem but are
+       damped by 3D leakage and viscosity on a real ship (theory.md section 2), so
+       a design wave on them would be grossly exaggerated.  Pass
+       ``include_resonances=True`` to search them too.
+    2. **Transfer function** ``X = H(omega_d)``: computed exactly at the refined
+       frequency by re-solving the stations (:func:`response_at`).
+    3. **Amplitude** ``A = level / |X|``, with ``level`` a user value (N or N m), or
+       the most probable maximum of the response in ``sea_state`` over its
+       duration (:func:`swath_fe.statistics.load_statistics`); without either,
+       ``A = 1 m`` and the level is ``|X|``.
+    4. **Phase** ``theta = arg(X)`` (deg in [0, 360)): the response
+       ``Re[A X exp(-i theta)]`` is then ``+A |X|``, its largest value.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    cut, component : str
+        Target response, e.g. ``'crossdeck_midpoint'``, ``'M'``.
+    level : float, optional
+        Response level to reach, N or N m (> 0).
+    sea_state : SeaState, optional
+        Use the response's most probable maximum in this sea state instead.
+    model : {'strip', '2d'}
+    include_resonances : bool
+    resonance_half_widths : float
+    name : str, optional
+        Default ``design_{cut}_{component}``.
+
+    Returns
+    -------
+    WaveCase
+        ``definition['type'] == 'design_wave'`` with the target, level, its source,
+        the sea state, duration and statistics, and the peak search details.
+    """
+    if level is not None and sea_state is not None:
+        raise ValueError("give either level or sea_state, not both")
+    loads = _loads_of(analysis, model)
+    omega = np.asarray(loads.omega, dtype=float)
+    H = loads.total(cut, component)  # raises on an unknown cut
+    mag = np.abs(H)
+    allowed = np.ones(omega.size, dtype=bool)
+    excluded = []
+    if not include_resonances:
+        for r in analysis.resonances or ():
+            hw = abs(float(r.half_width))
+            near = np.abs(omega - float(r.omega)) <= resonance_half_widths * hw
+            if near.any():
+                excluded.append({"omega": float(r.omega), "half_width": hw, "q_factor": float(r.q_factor),
+                                 "n_points": int(near.sum())})
+            allowed &= ~near
+    w_d, i_grid, refined = _peak(omega, mag, allowed)
+    X = complex(response_at(analysis, [w_d], cut=cut, component=component, model=model)[0]) if refined \
+        else complex(H[i_grid])
+    if refined and abs(X) < mag[i_grid]:
+        # The peak is not parabolic at this grid spacing: keep the (exact) grid maximum.
+        LOG.info("design wave: parabolic refinement %.6g rad/s is below the grid maximum; using the grid point", w_d)
+        w_d, X, refined = float(omega[i_grid]), complex(H[i_grid]), False
+    if abs(X) == 0:
+        raise ValueError(f"the response {cut}/{component} is zero at its peak frequency {w_d:.6g} rad/s")
+    stats = None
+    if sea_state is not None:
+        from swath_fe.statistics import load_statistics
+
+        st = load_statistics(analysis, [sea_state], cuts=(cut,), components=(component,), model=model)
+        s = st[sea_state.label][cut][component]
+        if s.mpm is None or not math.isfinite(s.mpm):
+            raise ValueError(f"no most probable maximum of {cut}/{component} in {sea_state.label}")
+        level_v = float(s.mpm)
+        source = "most_probable_maximum"
+        stats = {"m0": float(s.m0), "significant_amplitude": float(s.significant_amplitude), "tz": float(s.tz),
+                 "n_cycles": None if s.n_cycles is None else float(s.n_cycles), "mpm": float(s.mpm)}
+    elif level is not None:
+        level_v = float(level)
+        if not (math.isfinite(level_v) and level_v > 0):
+            raise ValueError(f"level must be finite and > 0 (N or N m), got {level!r}")
+        source = "user"
+    else:
+        level_v = abs(X)
+        source = "unit_amplitude"
+    A = level_v / abs(X) if source != "unit_amplitude" else 1.0
+    theta = math.degrees(math.atan2(X.imag, X.real)) % 360.0
+    g = float(analysis.settings.g)
+    lam = 2 * math.pi * g / w_d**2
+    unit = "N m" if component == "M" else "N"
+    name = name or f"design_{cut}_{component}"
+    d = {
+        "type": "design_wave",
+        "omega": w_d,
+        "wavelength": lam,
+        "wave_period": 2 * math.pi / w_d,
+        "amplitude": A,
+        "wave_amplitude": A,
+        "phase": theta,
+        "phase_deg": theta,
+        "phase_definition": PHASE_DEFINITION + "; design phase = arg(X), where the response is largest",
+        "heading": "beam seas, waves travelling toward +y",
+        "heading_deg": 90.0,
+        "model": model,
+        "target": {"cut": cut, "component": component, "unit": unit},
+        "transfer_function": {"re": X.real, "im": X.imag, "abs": abs(X), "unit": f"{unit} per m"},
+        "level": level_v,
+        "level_unit": unit,
+        "level_source": source,
+        "response_at_phase": A * abs(X),
+        "sea_state": None if sea_state is None else {
+            "spectrum": sea_state.spectrum, "hs": float(sea_state.hs),
+            "tp": None if sea_state.tp is None else float(sea_state.tp),
+            "gamma": float(sea_state.gamma), "label": sea_state.label},
+        "duration": None if sea_state is None else float(sea_state.duration),
+        "statistics": stats,
+        "peak_search": {
+            "grid_omega": float(omega[i_grid]), "grid_abs": float(mag[i_grid]), "parabolic_refinement": refined,
+            "include_resonances": bool(include_resonances), "resonance_half_widths": float(resonance_half_widths),
+            "excluded_resonances": excluded,
+        },
+    }
+    return WaveCase(name, w_d, A, theta, d)
+
+
+def as_case_list(cases) -> list[WaveCase]:
+    """Accept one WaveCase or an iterable of them."""
+    if isinstance(cases, WaveCase):
+        return [cases]
+    out = list(cases) if isinstance(cases, Iterable) else None
+    if not out or not all(isinstance(c, WaveCase) for c in out):
+        raise ValueError("cases must be a WaveCase or a non-empty sequence of WaveCase")
+    names = [c.name for c in out]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"duplicate wave case names: {dup}")
+    return out
+
+
+__all__ = ["WaveCase", "regular_cases", "phase_set", "design_wave", "response_at", "PHASE_DEFINITION",
+           "RESONANCE_EXCLUSION_HALF_WIDTHS"]

@@ -1,0 +1,977 @@
+"""Hull pressures and inertia loads on an FE target mesh, and load cases from them.
+
+Pressure (theory.md section 2), per unit wave amplitude at a hull point (x, y, z):
+
+    p = rho g exp(K z + i K y)                          incident, ANALYTIC at the point
+      + p_D(x; y, z)                                    diffraction, interpolated
+      + sum_k eta_k(x) p_k(x; y, z)                     radiation (sway, heave, roll)
+      - rho g (xi3 + y xi4 - x xi5)                     hydrostatic change, at the point
+
+with ``eta(x) = T(x) xi`` the local section motions of the strip model
+(sway ``xi2 + x xi6``, heave ``xi3 - x xi5``, roll ``xi4``), or ``eta = xi`` and
+``xi5 = xi6 = 0`` for the report's 2D model.  Positive ``p`` pushes INTO the hull,
+which is the container's sign for ``face_pressure``.
+
+Interpolation rules of the section pressures ``p_D`` and ``p_k`` (i w rho phi of the
+section solver, known at the panel collocation points of each station):
+
+* **along x**: linear between the two stations that bracket the point; a point
+  before the first or after the last station uses that station's section unchanged
+  (no extrapolation): the strip model has no information beyond its end stations,
+  and the nearest section is its best estimate there (end caps and the tapered ends
+  of a hull that lie outside the station range get that section's pressure at the
+  nearest contour point);
+* **along the contour**: the point's (y, z) is projected onto the station's panel
+  polyline of its own side (panels of the demihull at y > 0 for points with y > 0,
+  the others for y <= 0; all panels when that side has none), and the pressure is
+  interpolated linearly in arc length between the collocation points of the two
+  panels around the projection (constant beyond the first/last collocation point of
+  an open contour, periodic on a closed one).  With point normals given, panels whose
+  outward normal faces away from the point's normal are penalized, which picks the
+  right face of a thin strut for points off the moulded surface.
+
+Points above the calm waterline (z > 0) get zero: linear theory has no dynamic
+pressure above the mean wetted surface.
+
+Frequencies: on the analysis grid the stored solutions are used; at any other
+frequency the stations are re-solved (:func:`swath_fe.hydro.strips.solve_stations` with
+the analysis' panels, rho, g and gap damping) and the motions recomputed with the same
+mass model (:func:`swath_fe.motions.solve_strip`, or :func:`~swath_fe.motions.solve_2d` on
+the representative section for the 2D model): exact, no interpolation in frequency.
+
+Inertia (theory.md section 4): a point of mass m carries the d'Alembert force plus the
+dynamic part of gravity in body axes,
+
+    f = m (-a + g_b),   a = -omega^2 s,   s = t + theta x r,   g_b = (g xi5, -g xi4, 0),
+
+with ``t = (0, xi2, xi3)`` and ``theta = (xi4, xi5, xi6)`` (2D: ``xi5 = xi6 = 0``).  The
+static weight ``m (0, 0, -g)`` and the static buoyancy ``-rho g z`` are excluded by
+default (they balance each other for a floating hull and an FE user usually has them
+in a separate still-water case); :func:`build_load_cases` adds both with
+``include_static=True``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from .cases import WaveCase, as_case_list
+from .container import LoadCase, LoadCaseSet, TargetMesh
+
+LOG = logging.getLogger(__name__)
+
+MODELS = ("strip", "2d")
+#: A target point farther than this fraction of the section size from the nearest
+#: station contour gets a warning (the mesh does not follow the hull).
+DISTANCE_WARN_FRACTION = 0.05
+#: Orientation check: faces whose transverse normal is clearly opposite
+#: (cosine < -0.5) to the section contour's outward normal count as inward.
+#: All inward (outward share below OUTWARD_FLIP_MAX) -> the whole mesh is flipped;
+#: an inward share above INWARD_ERROR_MIN otherwise -> error (mixed orientation).
+OUTWARD_FLIP_MAX = 0.05
+INWARD_ERROR_MIN = 0.01
+_CHUNK = 2_000_000  # complex numbers per work array
+
+MAPPING_RULE = (
+    "incident pressure analytic at the point; diffraction and radiation pressures linear in x between the two "
+    "bracketing stations (nearest station's section beyond the first/last station) and linear in arc length "
+    "along the station's panel polyline of the point's own side between collocation points; radiation weighted "
+    "by the local motions; hydrostatic -rho g (xi3 + y xi4 - x xi5) at the point; zero above z = 0"
+)
+
+
+# --------------------------------------------------------------------------------------
+# Frequency data: section pressures and motions at the requested frequencies
+# --------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Sol:
+    """The parts of a SectionSolution the mapping needs, at the requested frequencies."""
+
+    pressure: np.ndarray  # (n_omega, 5, n_panels)
+    panels: Any
+
+
+@dataclass(frozen=True)
+class FrequencyData:
+    """Section pressures and motions of an analysis at given frequencies.
+
+    Attributes
+    ----------
+    omega : (n,) float, rad/s
+    model : 'strip' or '2d'
+    x : (n_st,) float, station positions, m
+    solutions : tuple of _Sol (identical sections share one object)
+    rao : (n, 5) complex: (xi2, xi3, xi4, xi5, xi6); pitch and yaw are 0 in 2D
+    loads : CutLoads or None
+    resolved : bool (the stations were re-solved)
+    rho, g : float
+    """
+
+    omega: np.ndarray
+    model: str
+    x: np.ndarray
+    solutions: tuple
+    rao: np.ndarray
+    loads: Any
+    resolved: bool
+    rho: float
+    g: float
+
+
+def _check_model(model: str) -> str:
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    return model
+
+
+def frequency_data(analysis, omega=None, *, model: str = "strip", with_loads: bool = False) -> FrequencyData:
+    """Section pressures, motions (and cut loads) of ``analysis`` at ``omega``.
+
+    ``omega`` None means the analysis grid.  Frequencies that are all on the grid
+    (to 1e-12 relative) are taken from the stored solutions; otherwise the stations
+    are re-solved at every requested frequency (see the module docstring).
+    """
+    _check_model(model)
+    st = analysis.settings
+    grid = np.asarray(analysis.omega, dtype=float)
+    if omega is None:
+        w = grid.copy()
+    else:
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+    idx = np.searchsorted(grid, w).clip(0, grid.size - 1)
+    idx_lo = (idx - 1).clip(0, grid.size - 1)
+    pick = np.where(np.abs(grid[idx_lo] - w) < np.abs(grid[idx] - w), idx_lo, idx)
+    on_grid = np.all(np.abs(grid[pick] - w) <= 1e-12 * w)
+    x = np.asarray(analysis.strips.x, dtype=float)
+    if on_grid:
+        cache: dict[int, _Sol] = {}
+        sols = []
+        for s in analysis.strips.solutions:
+            if id(s) not in cache:
+                cache[id(s)] = _Sol(np.asarray(s.pressure)[pick], s.panels)
+            sols.append(cache[id(s)])
+        mot = analysis.motions if model == "strip" else analysis.motions_2d
+        rao = _rao5(np.asarray(mot.rao)[pick], model)
+        loads = None
+        if with_loads:
+            L = analysis.loads if model == "strip" else analysis.loads_2d
+            loads = dataclasses.replace(L, omega=w.copy(), per_length=L.per_length[:, :, pick],
+                                        integrated=L.integrated[:, pick], from_p=L.from_p[:, pick],
+                                        from_q=L.from_q[:, pick])
+        return FrequencyData(w, model, x, tuple(sols), rao, loads, False, float(st.rho), float(st.g))
+
+    from swath_fe.analysis import _sections
+    from swath_fe.hydro.strips import solve_stations
+    from swath_fe.loads import cut_loads
+    from swath_fe.motions import solve_2d, solve_strip
+
+    LOG.info("re-solving %d stations at %d frequencies off the analysis grid", len(analysis.stations), w.size)
+    sections = _sections(analysis.stations, st.n_panels)
+    strips = solve_stations(sections, analysis.strips.x, analysis.strips.dx, w, workers=st.workers,
+                            rho=st.rho, g=st.g, gap_damping=st.gap_damping)
+    hydro = analysis.hydrostatics
+    ship = analysis.mass
+    if model == "strip":
+        mot = solve_strip(strips, ship, volume_zb=hydro.volume * hydro.vcb)
+    else:
+        rep = analysis.representative
+        mot = solve_2d(strips.solutions[rep], ship.sections[rep], length=hydro.volume / analysis.stations[rep].area)
+    loads = None
+    if with_loads:
+        if model == "strip":
+            loads = cut_loads(strips.solutions, ship.sections, mot, x=strips.x, dx=strips.dx, cuts=st.cuts)
+        else:
+            rep = analysis.representative
+            loads = cut_loads([strips.solutions[rep]], [ship.sections[rep]], mot, length=mot.length, cuts=st.cuts)
+    cache = {}
+    sols = []
+    for s in strips.solutions:
+        if id(s) not in cache:
+            cache[id(s)] = _Sol(np.asarray(s.pressure), s.panels)
+        sols.append(cache[id(s)])
+    return FrequencyData(w, model, x, tuple(sols), _rao5(mot.rao, model), loads, True, float(st.rho), float(st.g))
+
+
+def _rao5(rao: np.ndarray, model: str) -> np.ndarray:
+    rao = np.asarray(rao, dtype=complex)
+    if model == "strip":
+        return rao
+    out = np.zeros((rao.shape[0], 5), dtype=complex)
+    out[:, :3] = rao
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# Contour geometry of one section: chains of panels, arc lengths, projection
+# --------------------------------------------------------------------------------------
+class _SideGeometry:
+    """Panels of one side of one section as chains along the contour."""
+
+    def __init__(self, panels, idx: np.ndarray, tol: float):
+        self.idx = idx  # global panel indices, chain order
+        a = panels.start[idx]
+        b = panels.end[idx]
+        self.a, self.b = a, b
+        self.d = b - a
+        self.L = np.hypot(self.d[:, 0], self.d[:, 1])
+        self.L2 = np.where(self.L > 0, self.L**2, 1.0)
+        self.out = -np.asarray(panels.normals)[idx]  # outward (panels' normals point into the body)
+        body = np.asarray(panels.body)[idx]
+        n = idx.size
+        # split into chains of adjacent panels of one body
+        breaks = [0]
+        for k in range(n - 1):
+            ends_k = np.array([a[k], b[k]])
+            ends_n = np.array([a[k + 1], b[k + 1]])
+            dmin = np.min(np.linalg.norm(ends_k[:, None, :] - ends_n[None, :, :], axis=2))
+            if body[k] != body[k + 1] or dmin > tol:
+                breaks.append(k + 1)
+        breaks.append(n)
+        self.chain = np.empty(n, dtype=int)
+        self.orient = np.ones(n)  # +1: traversal runs start -> end
+        self.S = np.zeros(n)  # arc length at each panel's entry point
+        self.chains = []
+        colloc = np.asarray(panels.midpoints)[idx]
+        for c, (i0, i1) in enumerate(zip(breaks[:-1], breaks[1:])):
+            ks = np.arange(i0, i1)
+            self.chain[ks] = c
+            for j, k in enumerate(ks):
+                if len(ks) == 1:
+                    break
+                if j < len(ks) - 1:
+                    nxt = np.array([a[k + 1], b[k + 1]])
+                    de = np.min(np.linalg.norm(nxt - b[k], axis=1))
+                    da = np.min(np.linalg.norm(nxt - a[k], axis=1))
+                    self.orient[k] = 1.0 if de <= da else -1.0
+                else:
+                    prv = np.array([a[k - 1], b[k - 1]])
+                    da = np.min(np.linalg.norm(prv - a[k], axis=1))
+                    de = np.min(np.linalg.norm(prv - b[k], axis=1))
+                    self.orient[k] = 1.0 if da <= de else -1.0
+            self.S[ks] = np.concatenate([[0.0], np.cumsum(self.L[ks])[:-1]])
+            total = float(self.L[ks].sum())
+            entry0 = a[ks[0]] if self.orient[ks[0]] > 0 else b[ks[0]]
+            exitn = b[ks[-1]] if self.orient[ks[-1]] > 0 else a[ks[-1]]
+            closed = len(ks) >= 3 and float(np.linalg.norm(entry0 - exitn)) <= tol
+            tc = np.clip(np.einsum("kd,kd->k", colloc[ks] - a[ks], self.d[ks]) / self.L2[ks], 0.0, 1.0)
+            sc = self.S[ks] + np.where(self.orient[ks] > 0, tc, 1.0 - tc) * self.L[ks]
+            self.chains.append((ks, sc, closed, total))
+
+    def project(self, q: np.ndarray, nq: np.ndarray | None, penalty: float):
+        """Interpolation of each point (y, z) in ``q``: global panel indices (i0, i1),
+        weights (w0, w1), distance to the contour and the outward normal there."""
+        m = q.shape[0]
+        rel = q[:, None, :] - self.a[None, :, :]
+        t = np.clip(np.einsum("nkd,kd->nk", rel, self.d) / self.L2[None, :], 0.0, 1.0)
+        foot = self.a[None, :, :] + t[..., None] * self.d[None, :, :]
+        dist2 = np.sum((foot - q[:, None, :]) ** 2, axis=2)
+        score = dist2
+        if nq is not None:
+            nn = np.linalg.norm(nq, axis=1)
+            use = nn > 0.3
+            unit = np.where(use[:, None], nq / np.where(nn > 0, nn, 1.0)[:, None], 0.0)
+            cosv = unit @ self.out.T
+            score = dist2 + penalty * ((cosv < 0) & use[:, None])
+        k = np.argmin(score, axis=1)
+        rows = np.arange(m)
+        tk = t[rows, k]
+        dist = np.sqrt(dist2[rows, k])
+        s = self.S[k] + np.where(self.orient[k] > 0, tk, 1.0 - tk) * self.L[k]
+        i0 = np.zeros(m, dtype=int)
+        i1 = np.zeros(m, dtype=int)
+        w1 = np.zeros(m)
+        ch = self.chain[k]
+        for c, (ks, sc, closed, total) in enumerate(self.chains):
+            sel = np.flatnonzero(ch == c)
+            if sel.size == 0:
+                continue
+            ss = s[sel]
+            if closed:
+                sx = np.concatenate([[sc[-1] - total], sc, [sc[0] + total]])
+                kx = np.concatenate([[ks[-1]], ks, [ks[0]]])
+            else:
+                sx, kx = sc, ks
+            j = np.clip(np.searchsorted(sx, ss, side="right") - 1, 0, sx.size - 1)
+            j1 = np.minimum(j + 1, sx.size - 1)
+            span = sx[j1] - sx[j]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                f = np.where(span > 0, (ss - sx[j]) / np.where(span > 0, span, 1.0), 0.0)
+            f = np.clip(f, 0.0, 1.0)
+            i0[sel] = self.idx[kx[j]]
+            i1[sel] = self.idx[kx[j1]]
+            w1[sel] = f
+        return i0, i1, 1.0 - w1, w1, dist, self.out[k]
+
+
+class _SectionGeometry:
+    def __init__(self, panels):
+        pts = np.vstack([panels.start, panels.end])
+        self.size = float(np.hypot(*np.ptp(pts, axis=0)))
+        tol = 1e-6 * max(self.size, 1e-9)
+        pos = np.asarray(panels.positive_side, dtype=bool)
+        everything = np.arange(panels.n)
+        self.sides = {}
+        for key, mask in (("pos", pos), ("neg", ~pos)):
+            idx = np.flatnonzero(mask)
+            self.sides[key] = _SideGeometry(panels, idx if idx.size else everything, tol)
+
+    def project(self, yz, nyz=None):
+        n = yz.shape[0]
+        i0 = np.zeros(n, dtype=int)
+        i1 = np.zeros(n, dtype=int)
+        w0 = np.zeros(n)
+        w1 = np.zeros(n)
+        dist = np.zeros(n)
+        out = np.zeros((n, 2))
+        side_pos = yz[:, 0] > 0
+        for key, sel in (("pos", np.flatnonzero(side_pos)), ("neg", np.flatnonzero(~side_pos))):
+            if sel.size == 0:
+                continue
+            r = self.sides[key].project(yz[sel], None if nyz is None else nyz[sel], penalty=self.size**2)
+            i0[sel], i1[sel], w0[sel], w1[sel], dist[sel], out[sel] = r
+        return i0, i1, w0, w1, dist, out
+
+
+def _geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
+    out = {}
+    for s in fd.solutions:
+        if id(s) not in out:
+            out[id(s)] = _SectionGeometry(s.panels)
+    return out
+
+
+def _station_weights(xs: np.ndarray, x: np.ndarray):
+    """Two (station index, weight) pairs per point; the nearest station beyond the ends."""
+    order = np.argsort(xs)
+    xs_s = xs[order]
+    n = xs_s.size
+    if n == 1:
+        z = np.zeros(x.size, dtype=int)
+        return order[z], order[z], np.ones(x.size), np.zeros(x.size)
+    i = np.clip(np.searchsorted(xs_s, x, side="right") - 1, 0, n - 2)
+    t = np.clip((x - xs_s[i]) / (xs_s[i + 1] - xs_s[i]), 0.0, 1.0)
+    return order[i], order[i + 1], 1.0 - t, t
+
+
+def _as_points(points, what="points") -> np.ndarray:
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise ValueError(f"{what} must have shape (n, 3), got {p.shape}")
+    if not np.all(np.isfinite(p)):
+        bad = int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])
+        raise ValueError(f"{what} has non-finite coordinates at row {bad}: {p[bad].tolist()}")
+    return p
+
+
+# --------------------------------------------------------------------------------------
+# Pressure transfer functions
+# --------------------------------------------------------------------------------------
+PRESSURE_PARTS = ("incident", "diffraction", "sway", "heave", "roll", "hydrostatic")
+
+
+def _pressure(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool = False,
+              max_distance: float | None = None):
+    nw = fd.omega.size
+    npt = points.shape[0]
+    K = fd.omega**2 / fd.g
+    rho, g = fd.rho, fd.g
+    xi = fd.rao
+    parts = {k: np.zeros((nw, npt), dtype=complex) for k in PRESSURE_PARTS} if components else None
+    total = np.zeros((nw, npt), dtype=complex)
+    wet = np.flatnonzero(points[:, 2] <= 0.0)
+    if wet.size == 0:
+        return (total, parts) if components else total
+    geoms = _geometries(fd)
+    uid = np.array([id(s) for s in fd.solutions])
+    chunk = max(256, int(_CHUNK // max(1, 4 * nw)))
+    worst = (0.0, 0.0, -1)  # (relative distance, distance, point)
+    far = 0
+    for c0 in range(0, wet.size, chunk):
+        sel = wet[c0:c0 + chunk]
+        x, y, z = points[sel].T
+        nyz = None if normals is None else normals[sel][:, 1:3]
+        sa, sb, wa, wb = _station_weights(fd.x, x)
+        acc = np.zeros((nw, 4, sel.size), dtype=complex)
+        # group the station contributions by unique section solution
+        for u_id, geom in geoms.items():
+            wsum = np.zeros(sel.size)
+            for s_idx, ww in ((sa, wa), (sb, wb)):
+                wsum += np.where(uid[s_idx] == u_id, ww, 0.0)
+            use = np.flatnonzero(wsum > 0)
+            if use.size == 0:
+                continue
+            sol = next(s for s in fd.solutions if id(s) == u_id)
+            i0, i1, w0, w1, dist, _ = geom.project(np.column_stack([y[use], z[use]]),
+                                                   None if nyz is None else nyz[use])
+            rel = dist / max(geom.size, 1e-12)
+            far += int(np.sum(rel > DISTANCE_WARN_FRACTION))
+            if rel.size and rel.max() > worst[0]:
+                j = int(np.argmax(rel))
+                worst = (float(rel[j]), float(dist[j]), int(sel[use[j]]))
+            P = sol.pressure[:, 1:5, :]
+            acc[:, :, use] += wsum[use] * (P[:, :, i0] * w0 + P[:, :, i1] * w1)
+        xi2, xi3, xi4, xi5, xi6 = (xi[:, k][:, None] for k in range(5))
+        pI = rho * g * np.exp(K[:, None] * z[None, :] + 1j * K[:, None] * y[None, :])
+        eta2 = xi2 + xi6 * x[None, :]
+        eta3 = xi3 - xi5 * x[None, :]
+        eta4 = xi4
+        p_s = acc[:, 1] * eta2
+        p_h = acc[:, 2] * eta3
+        p_r = acc[:, 3] * eta4
+        p_hs = -rho * g * (xi3 + xi4 * y[None, :] - xi5 * x[None, :])
+        total[:, sel] = pI + acc[:, 0] + p_s + p_h + p_r + p_hs
+        if components:
+            for k, v in zip(PRESSURE_PARTS, (pI, acc[:, 0], p_s, p_h, p_r, p_hs)):
+                parts[k][:, sel] = v
+    if far:
+        LOG.warning("%d target points lie farther than %.0f%% of the section size from the station contours "
+                    "(worst: point %d, %.3g m): the mesh does not follow the hull there", far,
+                    100 * DISTANCE_WARN_FRACTION, worst[2], worst[1])
+    if max_distance is not None and worst[1] > max_distance:
+        raise ValueError(f"target point {worst[2]} at {points[worst[2]].tolist()} lies {worst[1]:.4g} m from the "
+                         f"nearest station contour (max_distance = {max_distance} m)")
+    if components:
+        parts["total"] = total
+        return total, parts
+    return total
+
+
+def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str = "strip",
+                      components: bool = False, max_distance: float | None = None):
+    """Total linear hull pressure per unit wave amplitude at points on the hull.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    points : (n, 3) float, m
+        Points on the wetted hull surface (body axes).
+    normals : (n, 3) float, optional
+        Outward normals at the points (used to pick the contour face, see the module
+        docstring).
+    omega : (n_omega,) float, rad/s, optional
+        Default: the analysis grid; other frequencies are re-solved exactly.
+    model : {'strip', '2d'}
+    components : bool
+        Also return the parts: ``{'incident', 'diffraction', 'sway', 'heave', 'roll',
+        'hydrostatic', 'total'}``, each (n_omega, n) complex.
+    max_distance : float, m, optional
+        Raise if a wet point lies farther than this from the station contours.
+
+    Returns
+    -------
+    (n_omega, n) complex, Pa per m of wave amplitude
+        Positive pushes into the hull; zero at points with z > 0.  With
+        ``components=True`` a tuple ``(total, parts)``.
+    """
+    fd = frequency_data(analysis, omega, model=model)
+    pts = _as_points(points)
+    nrm = None if normals is None else _as_points(normals, "normals")
+    if nrm is not None and nrm.shape != pts.shape:
+        raise ValueError(f"normals has shape {nrm.shape} but points has shape {pts.shape}")
+    return _pressure(fd, pts, nrm, components=components, max_distance=max_distance)
+
+
+# --------------------------------------------------------------------------------------
+# Inertia loads
+# --------------------------------------------------------------------------------------
+def _rigid(fd: FrequencyData, points: np.ndarray):
+    """(n_omega, n, 3) complex displacement s and (n_omega, 3) dynamic gravity g_b."""
+    xi = fd.rao
+    x, y, z = points.T
+    xi2, xi3, xi4, xi5, xi6 = (xi[:, k][:, None] for k in range(5))
+    s = np.stack([xi5 * z - xi6 * y, xi2 + xi6 * x - xi4 * z, xi3 + xi4 * y - xi5 * x], axis=-1)
+    gb = np.stack([fd.g * xi[:, 3], -fd.g * xi[:, 2], np.zeros(xi.shape[0], dtype=complex)], axis=-1)
+    return s, gb
+
+
+def _inertia(fd: FrequencyData, points: np.ndarray, masses: np.ndarray) -> np.ndarray:
+    s, gb = _rigid(fd, points)
+    w2 = (fd.omega**2)[:, None, None]
+    return masses[None, :, None] * (w2 * s + gb[:, None, :])
+
+
+def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str = "strip") -> np.ndarray:
+    """Nodal inertia and dynamic-gravity forces per unit wave amplitude.
+
+    ``f = m (-a + g_b)`` with the rigid-body acceleration ``a = -omega^2 s`` at each
+    node (``s = (z xi5 - y xi6, xi2 - z xi4 + x xi6, xi3 + y xi4 - x xi5)``; 2D model:
+    sway, heave, roll only) and ``g_b = (g xi5, -g xi4, 0)``.  Static weight and
+    buoyancy are not included (see :func:`build_load_cases`, ``include_static``).
+
+    Parameters
+    ----------
+    analysis : Analysis
+    node_points : (n, 3) float, m
+    node_masses : (n,) float, kg
+    omega : (n_omega,) float, rad/s, optional (default: the analysis grid)
+    model : {'strip', '2d'}
+
+    Returns
+    -------
+    (n_omega, n, 3) complex, N per m of wave amplitude
+    """
+    pts = _as_points(node_points, "node_points")
+    m = np.asarray(node_masses, dtype=float).reshape(-1)
+    if m.size != pts.shape[0]:
+        raise ValueError(f"node_masses has length {m.size} but node_points has {pts.shape[0]} rows")
+    if not np.all(np.isfinite(m)) or np.any(m < 0):
+        raise ValueError("node_masses must be finite and >= 0 kg")
+    return _inertia(frequency_data(analysis, omega, model=model), pts, m)
+
+
+# --------------------------------------------------------------------------------------
+# Mass models on the target
+# --------------------------------------------------------------------------------------
+def hydro_mass_points(analysis) -> tuple[np.ndarray, np.ndarray]:
+    """The analysis' mass model as point masses: (n, 3) positions and (n,) kg.
+
+    Each station's :meth:`SectionMass.elements` (kg/m) times its strip width, at the
+    station's x.  Their sum is ``analysis.mass.total_mass``.
+    """
+    pts, ms = [], []
+    for sm, x, dx in zip(analysis.mass.sections, analysis.mass.x, analysis.mass.dx):
+        y, z, m = sm.elements()
+        pts.append(np.column_stack([np.full_like(y, x), y, z]))
+        ms.append(m * dx)
+    return np.vstack(pts), np.concatenate(ms)
+
+
+def distribute_points(points: np.ndarray, nodes: np.ndarray, *, k0: int = 16):
+    """Weights that move point loads to mesh nodes preserving sum and first moment.
+
+    For each point p the weights w_j >= 0 on nearby nodes satisfy ``sum w_j = 1`` and
+    ``sum w_j (r_j - r_p) = 0`` while minimizing the spread ``sum w_j |r_j - r_p|^2``
+    (a small linear programme; candidates are the k nearest nodes, doubled until the
+    point lies in their convex hull).  A force F at p moved as ``w_j F`` then keeps
+    both its resultant and its moment about any point exactly; a mass m moved as
+    ``w_j m`` keeps total mass and first moments (CG) exactly, and raises the second
+    moments by the spread.  Points outside the convex hull of all nodes get the
+    non-negative least-squares weights instead, and their first-moment error is
+    reported.
+
+    Returns
+    -------
+    W : scipy.sparse.csr_matrix (n_points, n_nodes)
+    moment_error : (n_points,) float, m: |sum w_j r_j - r_p|
+    """
+    from scipy.optimize import linprog, nnls
+    from scipy.sparse import csr_matrix
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(nodes)
+    n = nodes.shape[0]
+    rows, cols, vals = [], [], []
+    err = np.zeros(points.shape[0])
+    for i, p in enumerate(points):
+        k = min(k0, n)
+        done = False
+        while True:
+            _, nb = tree.query(p, k=k)
+            nb = np.atleast_1d(nb)
+            d = nodes[nb] - p
+            A = np.vstack([np.ones(nb.size), d.T])
+            b = np.array([1.0, 0.0, 0.0, 0.0])
+            res = linprog(np.sum(d * d, axis=1), A_eq=A, b_eq=b, bounds=(0, None), method="highs")
+            if res.status == 0:
+                w = res.x
+                done = True
+                break
+            if k >= n:
+                break
+            k = min(2 * k, n)
+        if not done:
+            scale = 1e3 * max(1.0, float(np.max(np.abs(d))))
+            w, _ = nnls(np.vstack([scale * np.ones(nb.size), d.T]), np.array([scale, 0.0, 0.0, 0.0]))
+            w = w / w.sum() if w.sum() > 0 else np.full(nb.size, 1.0 / nb.size)
+        keep = w > 1e-14
+        w = w[keep] / w[keep].sum()
+        nb = nb[keep]
+        err[i] = float(np.linalg.norm(w @ (nodes[nb] - p)))
+        rows.append(np.full(nb.size, i))
+        cols.append(nb)
+        vals.append(w)
+    W = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(points.shape[0], n))
+    return W, err
+
+
+def mesh_nodal_masses(mesh: TargetMesh) -> tuple[np.ndarray, str]:
+    """The target's own nodal masses: its lumped ``nodal_mass`` (structure plus
+    outfit) if given, else ``density x thickness x area`` of each face shared
+    equally among its nodes."""
+    if mesh.nodal_mass is not None:
+        return np.asarray(mesh.nodal_mass, dtype=float), "nodal_mass"
+    if mesh.density is None or mesh.thickness is None:
+        raise ValueError("masses='mesh' needs the target's nodal_mass, or its density and shell thickness")
+    m = np.zeros(mesh.n_nodes)
+    fm = mesh.density * np.asarray(mesh.thickness) * mesh.face_areas
+    for _, conn, sl in mesh.iter_blocks():
+        np.add.at(m, conn.ravel(), np.repeat(fm[sl] / conn.shape[1], conn.shape[1]))
+    return m, "density_thickness_area"
+
+
+def nodal_pressures(mesh: TargetMesh, face_pressure) -> np.ndarray:
+    """Area-weighted average of face values at the nodes: (n_nodes, ...) like the input."""
+    p = np.asarray(face_pressure)
+    if p.shape[0] != mesh.n_faces:
+        raise ValueError(f"face_pressure has {p.shape[0]} rows but the mesh has {mesh.n_faces} faces")
+    A = mesh.face_areas
+    num = np.zeros((mesh.n_nodes,) + p.shape[1:], dtype=p.dtype)
+    den = np.zeros(mesh.n_nodes)
+    for _, conn, sl in mesh.iter_blocks():
+        for c in range(conn.shape[1]):
+            np.add.at(num, conn[:, c], (A[sl] * p[sl].T).T if p.ndim > 1 else A[sl] * p[sl])
+            np.add.at(den, conn[:, c], A[sl])
+    den = np.where(den > 0, den, 1.0)
+    return (num.T / den).T
+
+
+# --------------------------------------------------------------------------------------
+# Target-mesh geometry: quadrature, wetted faces, orientation
+# --------------------------------------------------------------------------------------
+def _face_quadrature(mesh: TargetMesh):
+    """Points (c + v_k)/2 per face (3 for triangles, 4 for quads), equal weights.
+
+    Returns points (n_q, 3), owning face (n_q,), weights (n_q,) summing to 1 per face.
+    """
+    cen = mesh.face_centres
+    pts, face, wts = [], [], []
+    for _, conn, sl in mesh.iter_blocks():
+        faces = np.arange(sl.start, sl.stop)
+        nv = conn.shape[1]
+        for c in range(nv):
+            pts.append(0.5 * (cen[sl] + mesh.points[conn[:, c]]))
+            face.append(faces)
+            wts.append(np.full(faces.size, 1.0 / nv))
+    return np.vstack(pts), np.concatenate(face), np.concatenate(wts)
+
+
+def _flip(mesh: TargetMesh) -> TargetMesh:
+    cells = []
+    for t, conn in mesh.cells:
+        cells.append((t, conn[:, [0, 2, 1]] if t == "tri" else conn[:, [0, 3, 2, 1]]))
+    return dataclasses.replace(mesh, cells=tuple(cells))
+
+
+def check_orientation(analysis, mesh: TargetMesh, *, wetted: np.ndarray | None = None) -> dict:
+    """Compare the wetted faces' normals with the station contours' outward normals.
+
+    Only faces with a clear transverse normal (|(n_y, n_z)| > 0.5) are checked (end
+    caps and longitudinal faces cannot be checked against 2D sections).  Returns a
+    dict with the checked, outward and inward face areas and up to 10 inward faces.
+    """
+    cen = mesh.face_centres
+    nrm = mesh.face_normals
+    A = mesh.face_areas
+    if wetted is None:
+        wetted = cen[:, 2] < 0
+    sel = np.flatnonzero(wetted & (np.hypot(nrm[:, 1], nrm[:, 2]) > 0.5))
+    fd = _geometry_only(analysis)
+    geoms = _geometries(fd)
+    sa, _, _, _ = _station_weights(fd.x, cen[sel, 0])
+    cosv = np.zeros(sel.size)
+    for k_st in np.unique(sa):
+        m = sa == k_st
+        g = geoms[id(fd.solutions[k_st])]
+        *_, out = g.project(cen[sel[m]][:, 1:3])
+        nyz = nrm[sel[m]][:, 1:3]
+        cosv[m] = np.sum(nyz * out, axis=1) / np.linalg.norm(nyz, axis=1)
+    inward = sel[cosv < -0.5]
+    outward = sel[cosv > 0.5]
+    total = float(A[sel].sum())
+    return {"checked_faces": int(sel.size), "checked_area": total,
+            "outward_area": float(A[outward].sum()), "inward_area": float(A[inward].sum()),
+            "inward_faces": inward[:10].tolist(), "n_inward": int(inward.size)}
+
+
+def _geometry_only(analysis) -> FrequencyData:
+    sols = []
+    cache = {}
+    for s in analysis.strips.solutions:
+        if id(s) not in cache:
+            cache[id(s)] = _Sol(np.zeros((0, 5, s.panels.n), dtype=complex), s.panels)
+        sols.append(cache[id(s)])
+    st = analysis.settings
+    return FrequencyData(np.zeros(0), "strip", np.asarray(analysis.strips.x, dtype=float), tuple(sols),
+                         np.zeros((0, 5), dtype=complex), None, False, float(st.rho), float(st.g))
+
+
+def _orient(analysis, mesh: TargetMesh, fix_normals: bool):
+    wet_any = _wetted_faces(mesh)
+    info = check_orientation(analysis, mesh, wetted=wet_any)
+    tot = info["checked_area"]
+    if tot == 0:
+        LOG.warning("no wetted face with a transverse normal: the orientation of the target cannot be checked")
+        return mesh, False, info
+    fin, fout = info["inward_area"] / tot, info["outward_area"] / tot
+    if fin <= INWARD_ERROR_MIN:
+        if info["n_inward"]:
+            LOG.warning("%d wetted faces (%.2g%% of the area) have normals opposite to the hull contour's, "
+                        "first: %s", info["n_inward"], 100 * fin, info["inward_faces"])
+        return mesh, False, info
+    if fout <= OUTWARD_FLIP_MAX:
+        if not fix_normals:
+            raise ValueError(
+                f"the target mesh's face normals point INTO the hull ({100 * fin:.1f}% of the checked wetted area); "
+                "reverse the node order of every face, or pass fix_normals=True")
+        LOG.warning("the target mesh's face normals point into the hull: every face's node order is reversed")
+        return _flip(mesh), True, check_orientation(analysis, _flip(mesh), wetted=wet_any)
+    ids = np.asarray(mesh.element_ids)[info["inward_faces"]].tolist()
+    raise ValueError(
+        f"the target mesh's face normals are inconsistently oriented: {info['n_inward']} wetted faces "
+        f"({100 * fin:.1f}% of the checked area) point into the hull and {100 * fout:.1f}% out of it "
+        f"(first inward elements: {ids}); orient the shells consistently with the normals out of the hull "
+        "into the water")
+
+
+def _wetted_faces(mesh: TargetMesh) -> np.ndarray:
+    """Faces with a part below the calm waterline (some quadrature point at z < 0)."""
+    qp, qf, _ = _face_quadrature(mesh)
+    wet = np.zeros(mesh.n_faces, dtype=bool)
+    np.logical_or.at(wet, qf, qp[:, 2] < 0.0)
+    return wet
+
+
+# --------------------------------------------------------------------------------------
+# Load cases
+# --------------------------------------------------------------------------------------
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _balance_acceleration(points, m, ref, F_other, M_other):
+    """(a0, alpha) of the rigid body of nodal masses that cancels F_other, M_other."""
+    d = points - ref
+    Mt = float(m.sum())
+    S1 = m @ d
+    J = np.sum(m * np.sum(d * d, axis=1)) * np.eye(3) - (d * m[:, None]).T @ d
+    Amat = np.block([[Mt * np.eye(3), -_skew(S1)], [_skew(S1), J]])
+    rhs = np.concatenate([F_other, M_other])
+    cond = np.linalg.cond(Amat) if Mt > 0 else np.inf
+    if not np.isfinite(cond) or cond > 1e12:
+        raise ValueError(f"balance=True: the target's nodal masses ({Mt:.4g} kg) cannot balance a general load "
+                         f"(rigid-body mass matrix condition {cond:.3g}); give the mesh a mass distribution "
+                         "that is not all on one line")
+    sol = np.linalg.solve(Amat, rhs)
+    return sol[:3], sol[3:]
+
+
+def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip", masses: Any = "hydro",
+                     balance: bool = False, nodal: bool = False, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
+                     include_static: bool = False, fix_normals: bool = True, metadata: dict | None = None):
+    """Load cases on an FE target mesh from an analysis and wave cases.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    target : TargetMesh
+        Hull (or structure) surface, normals out of the hull into the water.  The
+        wetted faces are those with a part below z = 0; each face's pressure is the
+        mean of the pressure at the points ``(c + v_k)/2`` (c the centroid, v_k the
+        vertices), each zero above the waterline, so a face that straddles the
+        waterline gets its wetted share and a dry face gets exactly zero.  The
+        normals of the wetted faces are checked against the section contours: all
+        inward -> every face is reversed (``fix_normals``, recorded in the metadata
+        as ``normals_flipped``; otherwise an error), mixed -> ValueError.
+    cases : WaveCase or sequence of WaveCase
+    model : {'strip', '2d'}
+    masses : {'hydro', 'mesh'} or (n_nodes,) array
+        ``'hydro'``: the analysis' mass model (section mass elements times strip
+        widths) as point masses; their inertia and dynamic gravity forces, computed
+        at the mass points, are moved to nearby nodes with weights that keep sum and
+        first moment (:func:`distribute_points`), so force and moment are exact.
+        The same weights give the nodal masses used by ``balance`` and
+        ``include_static``.  ``'mesh'``: the target's own masses
+        (:func:`mesh_nodal_masses`); an array: nodal masses in kg.  With nodal
+        masses the forces are ``m_j (-a(r_j) + g_b)``.
+    balance : bool
+        Replace the motion accelerations by the rigid-body acceleration (6 dof about
+        ``reference_point``) of the nodal masses that cancels the pressure resultant
+        (and the gravity loads) exactly; the motion accelerations are kept in each
+        case's definition.
+    nodal : bool
+        Also return nodal pressures (area-weighted averages, :func:`nodal_pressures`).
+    reference_point : (3,) float, m
+        Moment reference of the residuals, of ``translational_acceleration`` and of
+        the balance.
+    include_static : bool
+        Add the static buoyancy pressure ``-rho g z`` on wetted faces and the static
+        weight ``m_j (0, 0, -g)`` of the nodal masses (default off, see the module
+        docstring).
+    fix_normals : bool
+    metadata : dict, optional
+        Merged into the set's metadata.
+
+    Returns
+    -------
+    LoadCaseSet
+        One LoadCase per wave case (its equilibrium computed by the container); the
+        set holds the complex face-pressure transfer functions at the cases' unique
+        frequencies.  With ``nodal=True``: ``(LoadCaseSet, {case name: (n_nodes,)
+        nodal pressure})``.
+    """
+    _check_model(model)
+    wave_cases = as_case_list(cases)
+    if not isinstance(target, TargetMesh):
+        raise TypeError(f"target must be a TargetMesh, got {type(target).__name__}")
+    ref = np.asarray(reference_point, dtype=float).reshape(3)
+    mesh, flipped, orient_info = _orient(analysis, target, fix_normals)
+    omegas = np.unique(np.array([c.omega for c in wave_cases]))
+    fd = frequency_data(analysis, omegas, model=model)
+    rho, g = fd.rho, fd.g
+
+    # -- pressures ---------------------------------------------------------------------
+    qp, qf, qw = _face_quadrature(mesh)
+    normals = mesh.face_normals
+    pq = _pressure(fd, qp, normals[qf])  # (n_w, n_q)
+    pq = np.where(qp[:, 2][None, :] <= 0.0, pq, 0.0)
+    pf = np.zeros((omegas.size, mesh.n_faces), dtype=complex)
+    for iw in range(omegas.size):
+        pf[iw] = np.bincount(qf, weights=qw * pq[iw].real, minlength=mesh.n_faces) + \
+            1j * np.bincount(qf, weights=qw * pq[iw].imag, minlength=mesh.n_faces)
+    wetted = np.zeros(mesh.n_faces, dtype=bool)
+    np.logical_or.at(wetted, qf, qp[:, 2] < 0.0)
+    p_static = np.bincount(qf, weights=qw * np.where(qp[:, 2] < 0, -rho * g * qp[:, 2], 0.0),
+                           minlength=mesh.n_faces)
+
+    # -- masses and inertia --------------------------------------------------------------
+    mass_info: dict[str, Any] = {}
+    if isinstance(masses, str) and masses == "hydro":
+        mp, mm = hydro_mass_points(analysis)
+        W, err = distribute_points(mp, mesh.points)
+        node_m = W.T @ mm
+        fi_pts = _inertia(fd, mp, mm)  # (n_w, n_p, 3)
+        Fin = np.stack([np.column_stack([W.T @ fi_pts[iw, :, c] for c in range(3)]) for iw in range(omegas.size)])
+        mass_info = {"option": "hydro", "total_mass_kg": float(mm.sum()), "n_mass_points": int(mm.size),
+                     "first_moment_error_max_m": float(err.max()),
+                     "rule": "analysis mass elements (SectionMass x dx) as point masses; their inertia forces moved "
+                             "to nearby nodes with non-negative weights preserving sum and first moment"}
+    else:
+        if isinstance(masses, str):
+            if masses != "mesh":
+                raise ValueError(f"masses must be 'hydro', 'mesh' or an (n_nodes,) array, got {masses!r}")
+            node_m, how = mesh_nodal_masses(mesh)
+            mass_info = {"option": "mesh", "source": how}
+        else:
+            node_m = np.asarray(masses, dtype=float).reshape(-1)
+            if node_m.size != mesh.n_nodes or not np.all(np.isfinite(node_m)) or np.any(node_m < 0):
+                raise ValueError(f"masses array must hold {mesh.n_nodes} finite non-negative nodal masses (kg), "
+                                 f"got {node_m.size} values")
+            mass_info = {"option": "array"}
+        mass_info["total_mass_kg"] = float(node_m.sum())
+        Fin = _inertia(fd, mesh.points, node_m)
+    mass_info["nodal_total_kg"] = float(node_m.sum())
+    mass_info["analysis_total_mass_kg"] = float(analysis.mass.total_mass)
+    s_ref, gb = _rigid(fd, ref[None, :])  # (n_w, 1, 3), (n_w, 3)
+    w2 = fd.omega**2
+    acc_t = -w2[:, None] * s_ref[:, 0, :]
+    acc_r = -w2[:, None] * fd.rao[:, [2, 3, 4]]
+
+    # -- cases ---------------------------------------------------------------------------
+    va = mesh.face_vector_areas
+    cen = mesh.face_centres
+    out_cases = []
+    nodal_p = {}
+    modes = ("sway", "heave", "roll", "pitch", "yaw")
+    for wc in wave_cases:
+        iw = int(np.argmin(np.abs(omegas - wc.omega)))
+        f = wc.factor()
+        p = (f * pf[iw]).real
+        if include_static:
+            p = p + p_static
+        gvec = np.array([(f * g * fd.rao[iw, 3]).real, (-f * g * fd.rao[iw, 2]).real, -g])
+        a_mot = (f * acc_t[iw]).real
+        al_mot = (f * acc_r[iw]).real
+        definition = dict(wc.definition)
+        if balance:
+            fp = -(p[:, None] * va)
+            F_p, M_p = fp.sum(axis=0), np.cross(cen - ref, fp).sum(axis=0)
+            gdyn = gvec.copy()
+            if not include_static:
+                gdyn[2] = 0.0
+            fg = node_m[:, None] * gdyn[None, :]
+            F_o = F_p + fg.sum(axis=0)
+            M_o = M_p + np.cross(mesh.points - ref, fg).sum(axis=0)
+            a0, al = _balance_acceleration(mesh.points, node_m, ref, F_o, M_o)
+            d = mesh.points - ref
+            F = fg - node_m[:, None] * (a0[None, :] + np.cross(al[None, :], d))
+            definition["balance"] = {"applied": True, "motion_translational_acceleration": a_mot.tolist(),
+                                     "motion_angular_acceleration": al_mot.tolist(),
+                                     "balanced_translational_acceleration": a0.tolist(),
+                                     "balanced_angular_acceleration": al.tolist()}
+            acc_out, alpha_out = a0, al
+        else:
+            F = (f * Fin[iw]).real
+            if include_static:
+                F = F + node_m[:, None] * np.array([0.0, 0.0, -g])[None, :]
+            acc_out, alpha_out = a_mot, al_mot
+            definition["balance"] = {"applied": False}
+        definition.update({
+            "model": model,
+            "masses": mass_info["option"],
+            "include_static": bool(include_static),
+            "reference_point": ref.tolist(),
+            "motions": {k: {"re": float(fd.rao[iw, j].real), "im": float(fd.rao[iw, j].imag)}
+                        for j, k in enumerate(modes) if model == "strip" or j < 3},
+            "frequency_source": "re-solved" if fd.resolved else "analysis grid",
+        })
+        out_cases.append(LoadCase(name=wc.name, definition=definition, face_pressure=p, nodal_force=F,
+                                  translational_acceleration=acc_out, angular_acceleration=alpha_out,
+                                  reference_point=ref, gravity=gvec))
+        if nodal:
+            nodal_p[wc.name] = nodal_pressures(mesh, p)
+
+    meta = {
+        "inputs": {
+            "hull": str(getattr(analysis.hull, "source", "hull")),
+            "n_stations": len(analysis.stations),
+            "n_panels": int(analysis.settings.n_panels),
+            "rho": rho, "g": g, "gap_damping": float(analysis.settings.gap_damping),
+            "neutral_axis_height": float(analysis.settings.neutral_axis_height),
+        },
+        "model": model,
+        "pressure_mapping": MAPPING_RULE,
+        "inertia": "nodal forces m (-a + g_b), a = -omega^2 s rigid body, g_b = (g xi5, -g xi4, 0)",
+        "static_loads_included": bool(include_static),
+        "masses": mass_info,
+        "balance": bool(balance),
+        "wetted_faces": int(wetted.sum()),
+        "normals_flipped": bool(flipped),
+        "orientation_check": {k: v for k, v in orient_info.items() if k != "inward_faces"},
+    }
+    if metadata:
+        meta.update(metadata)
+    case_set = LoadCaseSet(mesh=mesh, cases=tuple(out_cases), metadata=meta, reference_point=ref,
+                           omega=omegas, face_pressure_complex=pf)
+    for c in case_set.cases:
+        eq = c.equilibrium
+        pr = float(np.linalg.norm(eq.pressure_force))
+        LOG.info("case %s: residual force %.3g N (%.3g of the pressure resultant %.3g N), moment %.3g N m",
+                 c.name, float(np.linalg.norm(eq.residual_force)),
+                 float(np.linalg.norm(eq.residual_force)) / pr if pr > 0 else 0.0, pr,
+                 float(np.linalg.norm(eq.residual_moment)))
+    return (case_set, nodal_p) if nodal else case_set
+
+
+def pressure_resultant_residual(case) -> tuple[float, float]:
+    """(|residual force| / |pressure force|, |residual moment| / |pressure moment|) of
+    a case in a LoadCaseSet: the yardstick the balance test uses."""
+    eq = case.equilibrium
+    pf = float(np.linalg.norm(eq.pressure_force))
+    pm = float(np.linalg.norm(eq.pressure_moment))
+    rf = float(np.linalg.norm(eq.residual_force))
+    rm = float(np.linalg.norm(eq.residual_moment))
+    return (rf / pf if pf > 0 else math.inf if rf > 0 else 0.0,
+            rm / pm if pm > 0 else math.inf if rm > 0 else 0.0)
+
+
+__all__ = ["pressure_transfer", "inertia_loads", "build_load_cases", "frequency_data", "FrequencyData",
+           "hydro_mass_points", "distribute_points", "mesh_nodal_masses", "nodal_pressures", "check_orientation",
+           "pressure_resultant_residual", "MAPPING_RULE", "WaveCase"]
