@@ -82,26 +82,71 @@ class LoadCaseStageResult:
     design_picture: tuple | None = None  # (TargetMesh, face pressures, label) for the report
 
 
-def load_case_stage(analysis, config, out_dir: Path) -> LoadCaseStageResult:
-    """The load-case stage: design waves -> load cases on the FE mesh -> exporters.
+def load_case_stage(analysis, config, out_dir: Path, sea_states=()) -> LoadCaseStageResult:
+    """The load-case stage: design wave -> phase set -> load cases -> exporters.
 
-    This is where the run builds a :class:`swath_fe.loadcases.LoadCaseSet` from
-    ``analysis`` and writes ``config.data["output"]["formats"]`` with
-    :func:`swath_fe.exporters.export`.  The stage is not part of this version of
-    the pipeline: it builds nothing, writes nothing and says so
-    (``computed=False``), and the summary records no residual and no manifest.
+    From ``config.data["load_cases"]``: the design wave of the target response
+    (:func:`swath_fe.loadcases.design_wave`: its peak frequency, the amplitude
+    that gives ``level`` or the most probable maximum in the first sea state,
+    and the phase of the maximum), then the same wave at phases 0, step, ...,
+    mapped onto the target mesh (the hull mesh's wetted faces, or a user FE
+    mesh) with inertia loads (:func:`swath_fe.loadcases.build_load_cases`),
+    and written with every exporter of ``output.formats`` to ``DIR/loadcases``
+    with a manifest.
 
     Parameters
     ----------
     analysis : swath_fe.analysis.Analysis
     config : swath_fe.config.Config
     out_dir : pathlib.Path
+    sea_states : sequence of swath_fe.config.SeaState
 
     Returns
     -------
     LoadCaseStageResult
     """
-    return LoadCaseStageResult()
+    from swath_fe.exporters import export
+    from swath_fe.loadcases import TargetMesh, build_load_cases, design_wave, phase_set, read_target_mesh
+    from swath_fe.statistics import SeaState as StatSeaState
+
+    lc = dict(config.data.get("load_cases", {}))
+    if not lc.get("enabled", True):
+        return LoadCaseStageResult()
+    formats = list(config.data.get("output", {}).get("formats", ["hdf5"]))
+    if lc.get("target_mesh"):
+        target = read_target_mesh(config.path.parent / lc["target_mesh"])
+        scale = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "ft": 0.3048, "in": 0.0254}[lc.get("target_units", "m")]
+        if scale != 1.0:
+            target = TargetMesh(points=target.points * scale, cells=target.cells, cell_sets=target.cell_sets)
+    else:
+        # The hull mesh itself: the faces that reach below the waterline.
+        v, f = analysis.hull.vertices, analysis.hull.faces
+        wet = v[f][:, :, 2].min(axis=1) < 0.0
+        used, inv = np.unique(f[wet], return_inverse=True)
+        target = TargetMesh(points=v[used], cells=[("tri", inv.reshape(-1, 3))])
+    cut, comp = lc.get("response", ["crossdeck_midpoint", "M"])
+    level = lc.get("level")
+    ss = None
+    if level is None and sea_states:
+        p = sea_states[0].parameters
+        ss = StatSeaState(spectrum=p["spectrum"], hs=p["hs"], tp=p.get("tp"), gamma=p.get("gamma", 3.3),
+                          duration=float(sea_states[0].duration))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # grid-energy notes are reported by the statistics already
+        design = design_wave(analysis, cut=cut, component=comp, level=level, sea_state=ss, model=lc.get("model", "strip"))
+    cases = [design] + phase_set(omega=design.omega, amplitude=design.amplitude, step_deg=lc.get("phase_step_deg", 30),
+                                 g=analysis.settings.g, name="design_phase")
+    case_set = build_load_cases(analysis, target, cases, model=lc.get("model", "strip"), masses=lc.get("masses", "hydro"),
+                                balance=bool(lc.get("balance", False)))
+    report = export(case_set, out_dir / "loadcases", formats=formats, basename=config.path.stem)
+    residuals = tuple({"case": c.name, **c.equilibrium.to_dict()} for c in case_set.cases)
+    picture = (case_set.mesh, case_set.cases[0].face_pressure,
+               f"design wave for {comp} at {cut}: omega {design.omega:.4g} rad/s, A {design.amplitude:.3g} m, "
+               f"phase {design.phase_deg:.0f} deg")
+    return LoadCaseStageResult(computed=True, equilibrium_residuals=residuals, manifest=report.manifest,
+                               design_picture=picture)
 
 
 def _finite_or_none(v) -> float | None:
@@ -367,8 +412,12 @@ def format_summary_table(doc: dict) -> str:
     out.append(f"frequencies: {f['n']} over {f['omega_min']:.4g}-{f['omega_max']:.4g} rad/s"
                f"{' (adapted)' if f['adapted'] else ''}; B_m = {doc['hull']['b_m']:.4g} m")
     if not doc["load_cases"]["computed"]:
-        out.append("load cases and exports: not computed by this version (requested formats: "
-                   f"{', '.join(doc['load_cases']['formats']) or 'none'})")
+        out.append("load cases and exports: not computed (load_cases.enabled = false)")
+    else:
+        res = doc["equilibrium_residuals"]
+        worst = max((r["relative_residual"] for r in res), default=float("nan"))
+        out.append(f"load cases: {len(res)} written as {', '.join(doc['load_cases']['formats'])} "
+                   f"({doc['load_cases']['manifest']}); largest equilibrium residual {worst:.2e} of the load scale")
     for n in doc["notes"]:
         out.append(f"note: {n}")
     for fl in doc["failures"]:
@@ -419,7 +468,7 @@ def cmd_run(args) -> int:
         analysis = analyse(hull, settings, mass, source=str(cfg.path), callback=progress)
     finally:
         progress.close()
-    load_cases = load_case_stage(analysis, cfg, out_dir)
+    load_cases = load_case_stage(analysis, cfg, out_dir, sea_states)
     doc = build_summary(analysis, cfg, sea_states=sea_states, load_cases=load_cases, out_dir=out_dir,
                         overrides=overrides)
     validate_summary(doc)

@@ -26,7 +26,7 @@ def _png(fig) -> str:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90)
+    fig.savefig(buf, format="png", dpi=80)
     plt.close(fig)
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
@@ -112,7 +112,7 @@ def figure_significant(analysis) -> str:
 
     import warnings
 
-    hs = np.linspace(1.0, 10.0, 10)
+    hs = np.array([1.0, 2.0, 4.0, 6.0, 8.0, 10.0])
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -144,6 +144,10 @@ def figure_pressure(mesh, pressure, title) -> str:
             vals.append(pressure[k])
             k += 1
     vals = np.asarray(vals)
+    # A picture, not a result: draw at most ~6000 faces (every n-th).
+    step = max(1, len(polys) // 6000)
+    polys = polys[::step]
+    vals = vals[::step]
     lim = np.max(np.abs(vals)) or 1.0
     cmap = plt.get_cmap("coolwarm")
     col = Poly3DCollection(polys, facecolors=cmap(0.5 + 0.5 * vals / lim), edgecolor="none")

@@ -86,7 +86,13 @@ def test_run_writes_a_schema_valid_summary(tmp_path, twin_stl, capsys):
     doc = json.loads((out_dir / "summary.json").read_text())
     jsonschema.Draft202012Validator(SUMMARY_SCHEMA).validate(doc)
     # atomic: no temporary left behind, and no exports the run did not make
-    assert sorted(p.name for p in out_dir.iterdir()) == ["report.html", "results.h5", "summary.json"]
+    assert sorted(p.name for p in out_dir.iterdir()) == ["loadcases", "report.html", "results.h5", "summary.json"]
+    lc = sorted(p.name for p in (out_dir / "loadcases").iterdir())
+    assert "manifest.json" in lc and len(lc) >= 2  # the exports and their manifest, nothing else
+    doc_lc = json.loads((out_dir / "summary.json").read_text())
+    assert doc_lc["load_cases"]["computed"] is True
+    res = doc_lc["equilibrium_residuals"]
+    assert res and all(r["relative_residual"] < 0.05 for r in res)
     html = (out_dir / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 4 and "src='http" not in html  # self-contained
 
@@ -110,12 +116,12 @@ def test_run_writes_a_schema_valid_summary(tmp_path, twin_stl, capsys):
     assert doc["natural_periods"]["heave"] > 0 and doc["natural_periods"]["roll"] > 0
     assert doc["frequencies"] == {**doc["frequencies"], "n": 10, "adapted": False}
     assert doc["resonances"] == []  # no adaptation, no resonance search
-    assert doc["equilibrium_residuals"] == []
-    assert doc["load_cases"] == {"computed": False, "formats": ["hdf5"], "manifest": None}
+    assert len(doc["equilibrium_residuals"]) == 13  # the design case and its 12 phases
+    assert doc["load_cases"] == {"computed": True, "formats": ["hdf5"], "manifest": "loadcases/manifest.json"}
 
     # The summary table on stdout, the progress bar on stderr.
     assert "crossdeck_midpoint" in out and "sig.amp PM Hs=3 m" in out and "natural periods: heave" in out
-    assert "not computed" in out
+    assert "load cases" in out
     assert str(out_dir / "summary.json") in out
     assert "sections" in err
 

@@ -544,7 +544,7 @@ def hydro_mass_points(analysis) -> tuple[np.ndarray, np.ndarray]:
     return np.vstack(pts), np.concatenate(ms)
 
 
-def distribute_points(points: np.ndarray, nodes: np.ndarray, *, k0: int = 16):
+def _distribute_lp(points: np.ndarray, nodes: np.ndarray, *, k0: int = 16):
     """Weights that move point loads to mesh nodes preserving sum and first moment.
 
     For each point p the weights w_j >= 0 on nearby nodes satisfy ``sum w_j = 1`` and
@@ -600,6 +600,65 @@ def distribute_points(points: np.ndarray, nodes: np.ndarray, *, k0: int = 16):
         vals.append(w)
     W = csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(points.shape[0], n))
     return W, err
+
+
+def distribute_points(points: np.ndarray, nodes: np.ndarray, *, k0: int = 24):
+    """Weights that move point loads to mesh nodes preserving sum and first moment.
+
+    For each point p the weights on its ``k0`` nearest nodes are the
+    minimum-norm solution of ``sum w_j = 1`` and ``sum w_j (r_j - r_p) = 0``
+    (closed form, all points at once).  A force F at p moved as ``w_j F`` keeps
+    its resultant and its moment about any point exactly; a mass moved as
+    ``w_j m`` keeps total mass and CG.  Inside the nodes' cloud the weights are
+    positive like an interpolation; for a point outside it (a deck mass above a
+    hull-only target) some are negative, which still keeps force and moment
+    exact.  Where the nearest nodes do not span 3D (all on one plate), the
+    constraints cannot all hold in closed form and those points fall back to
+    the non-negative linear programme of :func:`_distribute_lp`.
+
+    Returns
+    -------
+    W : scipy.sparse.csr_matrix (n_points, n_nodes)
+    moment_error : (n_points,) float, m: |sum w_j r_j - r_p|
+    """
+    from scipy.sparse import csr_matrix
+    from scipy.spatial import cKDTree
+
+    points = np.asarray(points, dtype=float)
+    nodes = np.asarray(nodes, dtype=float)
+    n = nodes.shape[0]
+    k = int(min(k0, n))
+    _, nb = cKDTree(nodes).query(points, k=k)
+    nb = nb.reshape(points.shape[0], k)
+    d = nodes[nb] - points[:, None, :]  # (m, k, 3)
+    D = np.concatenate([np.ones(d.shape[:2] + (1,)), d], axis=2)  # (m, k, 4)
+    b = np.array([1.0, 0.0, 0.0, 0.0])
+    # w = D pinv(D^T D) b, per point.
+    G = np.einsum("mki,mkj->mij", D, D)
+    y = np.einsum("mij,j->mi", np.linalg.pinv(G, rcond=1e-12), b)
+    w = np.einsum("mki,mi->mk", D, y)
+    err = np.linalg.norm(np.einsum("mk,mkc->mc", w, d), axis=1)
+    scale = max(1.0, float(np.ptp(nodes, axis=0).max()))
+    bad = (np.abs(w.sum(axis=1) - 1.0) > 1e-9) | (err > 1e-9 * scale)
+    rows = np.repeat(np.arange(points.shape[0]), k)
+    W = csr_matrix((w.ravel(), (rows, nb.ravel())), shape=(points.shape[0], n)).tolil()
+    if bad.any() and k < n:
+        # Wider neighbourhoods first (cheap), the linear programme last.
+        Wk, ek = distribute_points(points[bad], nodes, k0=min(4 * k, n)) if k0 < 96 else (None, None)
+        if Wk is not None:
+            Wk = Wk.tolil()
+            idx = np.nonzero(bad)[0]
+            for r, i in enumerate(idx):
+                W.rows[i], W.data[i] = Wk.rows[r], Wk.data[r]
+            err[idx] = ek
+            bad[idx] = False
+    if bad.any():
+        Wb, eb = _distribute_lp(points[bad], nodes)
+        Wb = Wb.tolil()
+        for r, i in enumerate(np.nonzero(bad)[0]):
+            W.rows[i], W.data[i] = Wb.rows[r], Wb.data[r]
+        err[bad] = eb
+    return W.tocsr(), err
 
 
 def mesh_nodal_masses(mesh: TargetMesh) -> tuple[np.ndarray, str]:
