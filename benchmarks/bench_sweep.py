@@ -1,7 +1,7 @@
 """Benchmark of a design spiral: 16 SWATH 4 variants on 1 and on 2 workers.
 
 Variants: hull separation x strut beam (4 x 4) of the parametric generator,
-each analysed with 16 stations and 40 frequencies (no adaptation).  Prints
+each analysed with 24 stations, 48 panels and 60 frequencies (no adaptation).  Prints
 the wall times and the speed-up of 2 local processes over 1 (target >= 1.7)
 and, when dask.distributed is installed, of a 2-worker LocalCluster.
 
@@ -24,9 +24,9 @@ neutral_axis_height = 6.4008
 separation = [21.0, 22.86, 24.0, 26.0]
 strut_beam = [2.3, 2.4384, 2.6, 2.8]
 [sweep.settings]
-n_stations = 16
-n_panels = 40
-n_frequencies = 40
+n_stations = 24
+n_panels = 48
+n_frequencies = 60
 adapt = false
 [[sweep.sea_states]]
 spectrum = "pierson-moskowitz"
