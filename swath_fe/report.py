@@ -41,17 +41,24 @@ def _mark_resonances(ax, analysis):
 def figure_sections(analysis) -> str:
     import matplotlib.pyplot as plt
 
+    from matplotlib.collections import LineCollection
+
     fig, ax = plt.subplots(figsize=(7, 3.6))
     xs = np.array([s.x for s in analysis.stations])
     cmap = plt.get_cmap("viridis")
     span = max(np.ptp(xs), 1e-9)
+    lines, cols = [], []
     for st in analysis.stations:
         col = cmap((st.x - xs.min()) / span)
         for c in st.all_contours:
             c = np.asarray(c)
-            ax.plot(c[:, 0], c[:, 1], color=col, lw=0.8)
+            lines.append(c)
+            cols.append(col)
             if st.mirror:
-                ax.plot(-c[:, 0], c[:, 1], color=col, lw=0.8)
+                lines.append(c * np.array([-1.0, 1.0]))
+                cols.append(col)
+    ax.add_collection(LineCollection(lines, colors=cols, linewidths=0.8))
+    ax.autoscale()
     ax.axhline(0, color="b", lw=0.6)
     ax.axhline(analysis.settings.neutral_axis_height, color="k", ls="--", lw=0.6, label="cross-deck neutral axis")
     ax.set_aspect("equal")
@@ -129,39 +136,33 @@ def figure_significant(analysis) -> str:
 
 
 def figure_pressure(mesh, pressure, title) -> str:
-    """Wetted-surface pressure of a load case: faces coloured by pressure."""
+    """Wetted-surface pressure of a load case, in two views: the side of the
+    hull facing +y (x-z elevation) and a band of faces around mid-length
+    (y-z section), each face drawn at its centroid."""
     import matplotlib.pyplot as plt
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    fig = plt.figure(figsize=(9, 5))
-    ax = fig.add_subplot(projection="3d")
-    polys = []
-    vals = []
-    k = 0
-    for ctype, conn in mesh.cells:
-        for face in conn:
-            polys.append(mesh.points[face])
-            vals.append(pressure[k])
-            k += 1
-    vals = np.asarray(vals)
-    # A picture, not a result: draw at most ~6000 faces (every n-th).
-    step = max(1, len(polys) // 6000)
-    polys = polys[::step]
-    vals = vals[::step]
-    lim = np.max(np.abs(vals)) or 1.0
-    cmap = plt.get_cmap("coolwarm")
-    col = Poly3DCollection(polys, facecolors=cmap(0.5 + 0.5 * vals / lim), edgecolor="none")
-    ax.add_collection3d(col)
-    pts = mesh.points
-    for i, setter in enumerate((ax.set_xlim, ax.set_ylim, ax.set_zlim)):
-        setter(pts[:, i].min(), pts[:, i].max())
-    ax.set_box_aspect(np.ptp(pts, axis=0) + 1e-9)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(-lim, lim))
-    fig.colorbar(sm, ax=ax, shrink=0.6, label="pressure [Pa] (positive into the hull)")
-    ax.set_title(title)
+    c = mesh.face_centres
+    n = mesh.face_normals
+    p = np.asarray(pressure, dtype=float)
+    wet = c[:, 2] < 0
+    lim = float(np.max(np.abs(p[wet]))) if wet.any() else 1.0
+    lim = lim or 1.0
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2.2, 1]})
+    side = wet & (n[:, 1] > 0.3)
+    sc = a1.scatter(c[side, 0], c[side, 2], c=p[side], s=4, cmap="coolwarm", vmin=-lim, vmax=lim, marker="s",
+                    linewidths=0)
+    a1.set_xlabel("x [m]")
+    a1.set_ylabel("z [m]")
+    a1.set_title("hull sides facing +y (port outboard, starboard inboard); z exaggerated", fontsize=9)
+    xm = 0.5 * (c[wet, 0].min() + c[wet, 0].max()) if wet.any() else 0.0
+    band = wet & (np.abs(c[:, 0] - xm) < 0.03 * max(np.ptp(c[:, 0]), 1e-9))
+    a2.scatter(c[band, 1], c[band, 2], c=p[band], s=10, cmap="coolwarm", vmin=-lim, vmax=lim, linewidths=0)
+    a2.set_xlabel("y [m]")
+    a2.set_ylabel("z [m]")
+    a2.set_title(f"section at x = {xm:.3g} m", fontsize=9)
+    a2.set_aspect("equal", adjustable="datalim")
+    fig.colorbar(sc, ax=[a1, a2], shrink=0.85, label="pressure [Pa] (positive into the hull)")
+    fig.suptitle(title, fontsize=10)
     return _png(fig)
 
 

@@ -120,8 +120,9 @@ def solve_stations(
     omega : (n_omega,) float, rad/s
     workers : int, optional
         Processes for distinct sections (default: the ``SWATH_FE_WORKERS``
-        environment variable, else the number of CPUs, at most 2 per 8
-        sections).  Results do not depend on it.
+        environment variable, else the number of CPUs (one per 8 sections)
+        when there are at least 400 section-frequency solutions, else 1).
+        Results do not depend on it.
     callback : callable, optional
         ``callback(done, total)`` after each distinct section (progress bars).
     **solve_kw
@@ -146,7 +147,10 @@ def solve_stations(
     todo = list(unique.items())
     if workers is None:
         env = os.environ.get("SWATH_FE_WORKERS")
-        workers = int(env) if env else min(os.cpu_count() or 1, max(1, len(todo) // 8))
+        # A process pool costs about a second to start: worth it only for
+        # many section-frequency solutions (a few ms each).
+        big = len(todo) * omega.size >= 400
+        workers = int(env) if env else (min(os.cpu_count() or 1, max(1, len(todo) // 8)) if big else 1)
     workers = max(1, int(workers))
     results: dict[str, SectionSolution] = {}
     if workers == 1 or len(todo) == 1:
