@@ -49,6 +49,7 @@ import numpy as np
 
 from . import __version__
 from ._io import atomic_path, write_text_atomic
+from .hydro.strips import _single_thread_blas_env as _blas_single
 
 LOG = logging.getLogger(__name__)
 
@@ -215,22 +216,6 @@ def evaluate_variant(variant: dict) -> dict:
         out["error"] = f"{type(exc).__name__}: {exc}"
         out["traceback"] = traceback.format_exc(limit=6)
     return out
-
-
-@contextlib.contextmanager
-def _blas_single():
-    keys = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-    old = {k: os.environ.get(k) for k in keys}
-    try:
-        for k in keys:
-            os.environ[k] = "1"
-        yield
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
 
 
 def run_sweep(spec: SweepSpec, out_dir, *, workers: int | None = None, scheduler: str | None = None,

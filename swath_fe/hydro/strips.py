@@ -86,6 +86,8 @@ _BLAS_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 @contextlib.contextmanager
 def _single_thread_blas_env():
+    """Single-threaded BLAS for the processes spawned inside (pools of
+    section solutions or of sweep variants on two cores)."""
     old = {k: os.environ.get(k) for k in _BLAS_VARS}
     try:
         for k in _BLAS_VARS:
