@@ -355,7 +355,8 @@ def validate_summary(doc: dict) -> None:
 # Output helpers (printing lives here only)
 # --------------------------------------------------------------------------
 class _Progress:
-    """A tqdm bar over the distinct sections, one per solver pass."""
+    """A tqdm bar over the section solutions (distinct stations x frequencies),
+    one per solver pass."""
 
     def __init__(self, enabled: bool):
         self.enabled = enabled
@@ -371,8 +372,9 @@ class _Progress:
         if self.bar is None or done <= self.last or total != self.bar.total:
             self.close()
             self.passes += 1
-            desc = "sections" if self.passes == 1 else f"sections (refinement {self.passes - 1})"
-            self.bar = tqdm(total=total, desc=desc, unit="section", file=sys.stderr, dynamic_ncols=True)
+            desc = "stations x frequencies" if self.passes == 1 else f"refinement {self.passes - 1}"
+            self.bar = tqdm(total=total, desc=desc, unit="solve", unit_scale=False, file=sys.stderr,
+                            dynamic_ncols=True)
         self.bar.update(done - self.bar.n)
         self.last = done
 

@@ -123,7 +123,7 @@ def test_run_writes_a_schema_valid_summary(tmp_path, twin_stl, capsys):
     assert "crossdeck_midpoint" in out and "sig.amp PM Hs=3 m" in out and "natural periods: heave" in out
     assert "load cases" in out
     assert str(out_dir / "summary.json") in out
-    assert "sections" in err
+    assert "stations x frequencies" in err
 
 
 def test_run_peak_matches_the_library(tmp_path, twin_stl, capsys):

@@ -126,7 +126,8 @@ def solve_stations(
         when there are at least 400 section-frequency solutions, else 1).
         Results do not depend on it.
     callback : callable, optional
-        ``callback(done, total)`` after each distinct section (progress bars).
+        ``callback(done, total)`` in section-frequency solutions, after each
+        distinct section (progress bars over stations and frequencies).
     **solve_kw
         Passed to :func:`swath_fe.hydro.solve` (rho, g, gap_damping, ...).
 
@@ -159,7 +160,7 @@ def solve_stations(
         for n, (k, i) in enumerate(todo):
             results[k] = solve(sections[i], omega, **solve_kw)
             if callback:
-                callback(n + 1, len(todo))
+                callback((n + 1) * omega.size, len(todo) * omega.size)
     else:
         # Spawned workers with single-threaded BLAS: forked children inherit
         # the parent's BLAS thread pool, and several multi-threaded BLAS
@@ -171,7 +172,7 @@ def solve_stations(
             for n, ((k, _), res) in enumerate(zip(todo, futs)):
                 results[k] = res
                 if callback:
-                    callback(n + 1, len(todo))
+                    callback((n + 1) * omega.size, len(todo) * omega.size)
     LOG.info("solved %d distinct sections for %d stations", len(todo), len(sections))
     sols = tuple(results[k] for k in keys)
     return StripSolution(x=x, dx=dx, solutions=sols, omega=omega, n_unique=len(todo), options=dict(solve_kw))
