@@ -247,7 +247,7 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
     source : str
         Name used in error messages (the config file).
     callback : callable, optional
-        ``callback(done, total)`` progress over distinct sections.
+        ``callback(done, total)`` progress in section-frequency solutions.
 
     Returns
     -------

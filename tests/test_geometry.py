@@ -154,9 +154,12 @@ def test_several_pieces_per_side():
 
 def test_submerged_and_dry_kinds(twin):
     p, hull = twin
-    assert hull.section_at(p.x0 + p.length).kind == "dry"
-    dry = hull.section_at(p.x0 + p.length)
-    assert dry.section is None and dry.contours == () and "misses" in dry.note
+    with pytest.raises(ValueError, match=r"no section at x = 40 m: the wetted hull spans x = -20 \.\. 20 m"):
+        hull.section_at(p.x0 + p.length)
+    # A station set may reach past the ends: those stations are 'dry', with
+    # a note, not an error.
+    (dry,) = hull.stations(x=[p.x0 + p.length])
+    assert dry.kind == "dry" and dry.section is None and dry.contours == () and "misses" in dry.note
     # a fully submerged body: cut the prismatic twin's struts below the waterline
     v, f = hg.PrismaticTwin(top=-0.5).mesh()
     sub = Hull.from_mesh(v, f, source="submerged twin").section_at(0.0)

@@ -1087,9 +1087,23 @@ class Hull:
     def section_at(
         self, x: float, *, n_panels: int | None = None, panel_size: float | None = None
     ) -> Station:
-        """One transverse cut at ``x`` (m), as a :class:`Station` with ``dx = 0``."""
+        """One transverse cut at ``x`` (m), as a :class:`Station` with ``dx = 0``.
+
+        Raises
+        ------
+        ValueError
+            ``x`` is not finite, or lies outside the wetted hull's extent in x
+            (a section that does not exist).  Inside the extent a plane that
+            misses every wetted piece gives a 'dry' station.
+        """
         if not np.isfinite(x):
             raise ValueError(f"hull {self.source!r}: station position must be finite, got {x!r}")
+        x0, x1 = self.wetted_extent
+        if not (x0 <= float(x) <= x1):
+            raise ValueError(
+                f"hull {self.source!r}: no section at x = {float(x):.6g} m: the wetted hull spans "
+                f"x = {x0:.6g} .. {x1:.6g} m"
+            )
         return self._make_stations(np.array([float(x)]), np.array([0.0]), n_panels, panel_size)[0]
 
     def _make_stations(self, xs, dx, n_panels, panel_size) -> list[Station]:
