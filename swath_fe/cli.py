@@ -128,9 +128,7 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=()) -> LoadCaseS
     level = lc.get("level")
     ss = None
     if level is None and sea_states:
-        p = sea_states[0].parameters
-        ss = StatSeaState(spectrum=p["spectrum"], hs=p["hs"], tp=p.get("tp"), gamma=p.get("gamma", 3.3),
-                          duration=float(sea_states[0].duration))
+        ss = StatSeaState.from_parameters(sea_states[0].parameters, duration=float(sea_states[0].duration))
     import warnings
 
     with warnings.catch_warnings():

@@ -46,6 +46,14 @@ class SeaState:
     gamma: float = 3.3
     duration: float = 3 * 3600.0
 
+    @classmethod
+    def from_parameters(cls, params: dict, *, duration: float | None = None) -> "SeaState":
+        """From a config entry ``{spectrum, hs, tp, gamma, duration_hours}``
+        (:class:`swath_fe.config.SeaState.parameters`)."""
+        dur = duration if duration is not None else 3600.0 * float(params.get("duration_hours", 3.0))
+        return cls(spectrum=params["spectrum"], hs=float(params["hs"]), tp=params.get("tp"),
+                   gamma=float(params.get("gamma", 3.3)), duration=float(dur))
+
     def build(self):
         if self.spectrum not in SPECTRA:
             raise ValueError(f"sea state: unknown spectrum {self.spectrum!r}; choose from {sorted(SPECTRA)}")
