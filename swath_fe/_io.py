@@ -50,3 +50,21 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(path)
+
+
+def schema_path(name: str) -> Path:
+    """Path of one of the project's JSON Schemas (``schemas/<name>``).
+
+    The schemas live in the source tree's top-level ``schemas/`` folder (an
+    editable install, or a run from the repository); a regular install puts
+    them in ``<prefix>/share/swath-fe/schemas`` (pyproject data-files).
+    """
+    import sys
+
+    here = Path(__file__).resolve().parent.parent / "schemas" / name
+    if here.exists():
+        return here
+    shared = Path(sys.prefix) / "share" / "swath-fe" / "schemas" / name
+    if shared.exists():
+        return shared
+    raise FileNotFoundError(f"JSON Schema {name!r} not found in {here.parent} or {shared.parent}")

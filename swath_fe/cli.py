@@ -39,6 +39,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from swath_fe._io import schema_path
+
 from swath_fe import __version__
 
 LOG = logging.getLogger(__name__)
@@ -46,7 +48,7 @@ LOG = logging.getLogger(__name__)
 PROG = "swath-fe"
 SUMMARY_NAME = "summary.json"
 SUMMARY_VERSION = 1
-SUMMARY_SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "summary.schema.json"
+SUMMARY_SCHEMA_PATH = schema_path("summary.schema.json")
 LOCATIONS = ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline")
 COMPONENTS = ("V2", "V3", "M")
 EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130

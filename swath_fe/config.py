@@ -38,12 +38,14 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from swath_fe._io import schema_path
+
 LOG = logging.getLogger(__name__)
 
 __all__ = ["SCHEMA_PATH", "Config", "SeaState", "load_config", "config_schema", "validate_data", "key_path"]
 
 #: The configuration schema (JSON Schema draft 2020-12).
-SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.json"
+SCHEMA_PATH = schema_path("config.schema.json")
 
 SPECTRUM_ABBREVIATIONS = {"pierson-moskowitz": "PM", "bretschneider": "Bretschneider", "jonswap": "JONSWAP"}
 # Which optional sea-state parameters each spectrum takes (the schema's
