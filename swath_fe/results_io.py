@@ -12,6 +12,7 @@ time convention, the phase reference and units as attributes)::
     /loads/strip, /loads/2d integrated (n_cut, n, 5, 3) complex; attrs cuts, sources, components
     /loads/strip/per_length (n_cut, n_station, n, 5, 3) complex; x (n_station,) m
     /resonances             omega, q_factor, wavelength (m,), pole (m,) complex, symmetry (m,) str
+    (schema: schemas/results.schema.json, over swath_fe_plugins.hdf5_.describe_hdf5)
     /statistics/<sea state> significant_amplitude, tz, mpm (n_cut, 3); attrs cuts, components
 
 Written atomically (temporary file, then rename).

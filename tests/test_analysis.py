@@ -120,6 +120,19 @@ def test_results_file_round_trip(adaptive, tmp_path):
     assert "wave crest at y = 0" in data["@attrs"]["phase_reference"]
     assert data["statistics/pierson-moskowitz Hs=3 m/significant_amplitude"].shape == (3, 3)
     assert list(tmp_path.iterdir()) == [p]  # atomic: no temporary left behind
+    # The layout is the one schemas/results.schema.json describes.
+    import json
+
+    import jsonschema
+    from swath_fe._io import schema_path
+    from swath_fe_plugins.hdf5_ import describe_hdf5
+
+    schema = json.loads(schema_path("results.schema.json").read_text())
+    jsonschema.validate(describe_hdf5(p), schema)
+    with pytest.raises(jsonschema.ValidationError):
+        doc = describe_hdf5(p)
+        del doc["groups"]["loads"]
+        jsonschema.validate(doc, schema)
 
 
 def test_unstable_hull_is_rejected(hull):
