@@ -231,8 +231,10 @@ def section_draft(stations) -> float:
 # ---------------------------------------------------------------------------
 
 
-def resonance_mask(omega, resonances, n_widths: float = 5.0):
-    """(n,) bool: True where omega lies within ``n_widths`` half-widths of a resonance.
+def resonance_mask(omega, resonances, n_widths: float = 5.0, rel_band: float = 0.0):
+    """(n,) bool: True where omega lies within ``n_widths`` half-widths of a
+    resonance, or within ``rel_band`` of its frequency (the tails of a
+    high-Q pole with a large residue reach far beyond a few widths).
 
     A resonance is anything with ``omega`` and either ``half_width`` or
     ``q_factor`` (half width = omega / (2 Q)).
@@ -243,17 +245,27 @@ def resonance_mask(omega, resonances, n_widths: float = 5.0):
         hw = getattr(r, "half_width", None)
         if hw is None:
             hw = r.omega / (2.0 * r.q_factor)
-        mask |= np.abs(w - r.omega) <= n_widths * abs(hw)
+        mask |= np.abs(w - r.omega) <= max(n_widths * abs(hw), rel_band * r.omega)
     return mask
 
 
-def diffraction_peak(omega, response, resonances=(), n_widths: float = 5.0) -> int:
-    """Index of the largest |response| outside the resonance neighbourhoods."""
+def diffraction_peak(omega, response, resonances=(), n_widths: float = 5.0, rel_band: float = 0.0) -> int:
+    """Index of the broad diffraction peak of |response|: the largest value
+    outside the resonance neighbourhoods (see :func:`resonance_mask`) and
+    away from isolated spikes (points more than 1.5 times the 5-point running
+    median: near-trapped modes of other stations that the grid does not
+    resolve)."""
+    from scipy.signal import medfilt
+
     mag = np.abs(np.asarray(response))
-    keep = ~resonance_mask(omega, resonances, n_widths)
+    keep = ~resonance_mask(omega, resonances, n_widths, rel_band)
     if not keep.any():
         raise ValueError("every frequency lies within a resonance neighbourhood")
     idx = np.flatnonzero(keep)
+    if idx.size >= 5:
+        spike = mag[idx] > 1.5 * medfilt(mag[idx], 5)
+        if (~spike).any():
+            idx = idx[~spike]
     return int(idx[np.argmax(mag[idx])])
 
 
@@ -311,9 +323,12 @@ def closing_metrics(analysis, *, reference: dict | None = None, scales: ReportSc
         v3 = loads.total(cut, "V3")
         src = loads.by_source(cut, "M")
         restrained = src["incident"] + src["diffracted"]
-        im = diffraction_peak(w, m, a.resonances, n_widths)
-        iv = diffraction_peak(w, v2, a.resonances, n_widths)
-        ir = diffraction_peak(w, restrained, a.resonances, n_widths)
+        # Exclude 3 % of frequency around each resonance: a high-Q pole with
+        # a large residue keeps its tail above the diffraction peak well
+        # beyond a few half-widths.
+        im = diffraction_peak(w, m, a.resonances, n_widths, rel_band=0.03)
+        iv = diffraction_peak(w, v2, a.resonances, n_widths, rel_band=0.03)
+        ir = diffraction_peak(w, restrained, a.resonances, n_widths, rel_band=0.03)
         for key, i in (("M", im), ("V2", iv), ("M_restrained", ir)):
             lam = _lam(g, w[i])
             out[f"peak_{key}_lambda_over_bm{suffix}"] = lam / b_m

@@ -90,7 +90,10 @@ def test_resonance_mask_and_peak():
     assert mask[i_spike] and mask.sum() == 1
     i = rs.diffraction_peak(w, h, [r])
     assert w[i] == pytest.approx(1.2)
-    assert rs.diffraction_peak(w, h) == i_spike  # without the resonance list the spike wins
+    # An isolated one-point spike is skipped even when no resonance names it
+    # (a near-trapped mode of another station); the raw maximum is the spike.
+    assert int(np.argmax(h)) == i_spike
+    assert w[rs.diffraction_peak(w, h)] == pytest.approx(1.2)
     r2 = SimpleNamespace(omega=1.0, half_width=0.1, q_factor=5.0)
     assert rs.resonance_mask(np.array([1.4, 1.5, 1.6]), [r2], n_widths=5).tolist() == [True, True, False]
 
@@ -134,8 +137,10 @@ def test_closing_metrics_on_synthetic_analysis():
     m = rs.closing_metrics(a, reference={"heave_period": 10.0})
     assert m["d_half_draft_plus_h"] == pytest.approx(10.0)
     assert m["b_overall"] == pytest.approx(30.0)
-    # the peak at lambda/B_m = 20 lies at the (fake) resonance: the neighbours are used
-    assert m["peak_M_lambda_over_bm"] == pytest.approx(20.0, rel=0.05)
+    # the peak at lambda/B_m = 20 lies at the (fake) resonance: the closing
+    # metrics skip 3 % of frequency around it (6 % in wavelength), so the
+    # peak is found at the edge of that band
+    assert m["peak_M_lambda_over_bm"] == pytest.approx(20.0, rel=0.08)
     assert m["M_over_V2_over_d"] == pytest.approx(1.0)
     assert m["V2_over_V3_at_M_peak"] == pytest.approx(10.0)
     assert m["heave_share_of_M_at_peak"] == pytest.approx(0.1)
