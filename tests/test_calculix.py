@@ -27,6 +27,7 @@ import pytest
 import swath_fe.exporters as ex
 from swath_fe.loadcases import LoadCase, LoadCaseSet
 from swath_fe_plugins.calculix import read_ccx_node_forces, read_ccx_reactions
+from conftest import ccx_or_skip
 from test_exporters import TOP, box_mesh, make_case_set
 
 #: The .dat file prints 7 significant digits; 1e-6 relative is just above that.
@@ -35,13 +36,7 @@ RTOL = 1e-6
 
 @pytest.fixture(scope="module")
 def ccx():
-    exe = shutil.which("ccx")
-    if exe is None:
-        msg = "CalculiX 'ccx' is not on PATH (install it with: apt-get install -y calculix-ccx)"
-        if os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}:
-            pytest.fail(f"{msg}; CI must run the solver tests, refusing to skip", pytrace=False)
-        pytest.skip(msg)
-    return exe
+    return ccx_or_skip()
 
 
 def run_ccx(ccx_exe: str, case_set: LoadCaseSet, out_dir: Path, *, basename: str = "job", **options):

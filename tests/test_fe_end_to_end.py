@@ -39,14 +39,7 @@ SECTION_RTOL = 0.05
 REACTION_RTOL = 0.01
 
 
-def _ccx_or_skip() -> str:
-    exe = shutil.which("ccx")
-    if exe is None:
-        msg = "CalculiX 'ccx' is not on PATH (install it with: apt-get install -y calculix-ccx)"
-        if os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}:
-            pytest.fail(f"{msg}; CI must run the solver tests, refusing to skip", pytrace=False)
-        pytest.skip(msg)
-    return exe
+from conftest import ccx_or_skip as _ccx_or_skip
 
 
 @pytest.fixture(scope="module")

@@ -302,16 +302,13 @@ class WaveInfluence:
             Iis = (-2.0 * np.pi / K) * es
             i, j = self.split_idx
             S[i, j] += np.real(Irs * self.dc_s) + 1j * np.real(Iis * self.dc_s)
-            gm = self._gmask
-            if mg and gm.any():
-                Hrs = -2.0 * us[gm] - 2j * np.pi * es[gm]
-                His = -2.0 * np.pi * es[gm]
-                gi, gj = self.split_g
-                D[gi, gj] += np.real(Hrs * self.dg_s) + 1j * np.real(His * self.dg_s)
-            km = self._kmask
-            if nk and km.any():
-                Hrs = -2.0 * us[km] - 2j * np.pi * es[km]
-                His = -2.0 * np.pi * es[km]
-                ki, kj = self.split_k
-                Kd[ki, kj] += np.real(Hrs * self.dk_s) + 1j * np.real(His * self.dk_s)
+            # Derivative kernels at the split points: Hr, Hi times the
+            # jump of the direction factors across the split.
+            for M_, mask, (ii, jj), jump in ((D, self._gmask, self.split_g, getattr(self, "dg_s", None)),
+                                             (Kd, self._kmask, self.split_k, getattr(self, "dk_s", None))):
+                if M_ is None or not mask.any():
+                    continue
+                Hrs = -2.0 * us[mask] - 2j * np.pi * es[mask]
+                His = -2.0 * np.pi * es[mask]
+                M_[ii, jj] += np.real(Hrs * jump) + 1j * np.real(His * jump)
         return S, D, Kd
