@@ -1,6 +1,6 @@
 """Benchmark of the strip-wise analysis of the SWATH 4 example.
 
-40 stations, 100 frequencies (lambda / B_m = 2 .. 100, no adaptation), all
+40 stations, 100 frequencies (lambda / B_m = 2 .. 150, no adaptation), all
 stages after the hull is loaded: slicing, 2D section solutions (distinct
 sections only, in a process pool), mass model, strip-wise 3D motions and the
 loads at the three standard cuts.  Then the same with the default adaptive

@@ -6,7 +6,7 @@ documented bundle that the statistics, the figures, the load cases and the
 command line read.
 
 Frequency grid.  The default grid is uniform in log wavelength over
-lambda / B_m = 2 .. 100 (B_m: maximum beam of one demihull section, the
+lambda / B_m = 2 .. 150 (B_m: maximum beam of one demihull section, the
 report's abscissa), then adapted: the near-trapped gap resonances of the
 representative (largest) section are located with
 :func:`swath_fe.hydro.resonance.find_resonances` and each gets points across
@@ -68,7 +68,7 @@ class AnalysisSettings:
     neutral_axis_height: float
     n_stations: int = 40
     n_panels: int = DEFAULT_STRIP_PANELS
-    lambda_over_bm: tuple = (2.0, 100.0)
+    lambda_over_bm: tuple = (2.0, 150.0)
     n_frequencies: int = 100
     omega: np.ndarray | None = None
     adapt: bool = True

@@ -94,3 +94,14 @@ def test_bad_band_is_rejected():
         find_resonances(sec, 2.0, 1.0)
     with pytest.raises(ValueError, match="omega_min must be finite and > 0"):
         find_resonances(sec, 0.0, 1.0)
+
+
+def test_finder_does_not_depend_on_the_scan_density(twin_resonances):
+    # A broad pole near a sharp one once hid it (a dedupe tolerance taken from
+    # the broad pole's width); every sharp pole must be found at any density.
+    sec, res = twin_resonances
+    lo, hi = omega_of(2.0), omega_of(0.35)
+    ref = {(r.symmetry, round(r.omega, 6)) for r in res if lo <= r.omega <= hi}
+    for n in (40, 57):
+        got = {(r.symmetry, round(r.omega, 6)) for r in find_resonances(sec, lo, hi, n_scan=n)}
+        assert got == ref, n

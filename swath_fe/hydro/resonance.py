@@ -237,8 +237,10 @@ def find_resonances(
                 wp = _refine_response(prob, g, ci, wp)
             except (np.linalg.LinAlgError, ValueError, FloatingPointError):
                 continue
-            if any(abs(wp - p) < max(1e-7 * abs(wp), 2 * abs(p.imag)) for p in poles):
-                continue  # two scan minima led to the same pole
+            # Two starts that led to the same pole (the tolerance follows the
+            # sharper of the two, so a broad pole never hides a sharp one).
+            if any(abs(wp - p) < max(1e-9 * abs(wp), 0.1 * min(abs(p.imag), abs(wp.imag))) for p in poles):
+                continue
             poles.append(wp)
             if wp.imag >= 0:
                 # The square system is regular at irregular frequencies, so a
