@@ -143,13 +143,26 @@ def base_grid(b_m: float, settings: AnalysisSettings) -> np.ndarray:
     return np.sqrt(2 * np.pi * settings.g / lam)
 
 
+MIN_STATION_PANELS = 24
+
+
+def _girth(contours) -> float:
+    return float(sum(np.sum(np.hypot(*np.diff(np.asarray(c, dtype=float), axis=0).T)) for c in contours))
+
+
 def _sections(stations, n_panels):
+    """Sections of the stations: ``n_panels`` on the largest girth, and
+    proportionally fewer (at least 24) on the smaller sections toward the
+    ends, which keeps the panel size about uniform along the hull."""
     from .hydro import Section
 
+    girths = [_girth(st.contours) for st in stations]
+    gmax = max(girths) if girths else 1.0
     out = []
-    for st in stations:
+    for st, gi in zip(stations, girths):
         pts = [np.asarray(c, dtype=float) for c in st.contours]
-        out.append(Section(pts if len(pts) > 1 else pts[0], mirror=st.mirror, n_panels=n_panels))
+        n = int(max(MIN_STATION_PANELS, min(n_panels, round(n_panels * gi / gmax))))
+        out.append(Section(pts if len(pts) > 1 else pts[0], mirror=st.mirror, n_panels=n))
     return out
 
 
