@@ -68,3 +68,14 @@ def schema_path(name: str) -> Path:
     if shared.exists():
         return shared
     raise FileNotFoundError(f"JSON Schema {name!r} not found in {here.parent} or {shared.parent}")
+
+
+def sha256_file(path: str | os.PathLike) -> str:
+    """Hex SHA-256 of a file's bytes, read in 1 MiB chunks."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()

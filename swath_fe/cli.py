@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
-import hashlib
 import json
 import logging
 import math
@@ -39,7 +38,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from swath_fe._io import schema_path
+from swath_fe._io import schema_path, sha256_file
 
 from swath_fe import __version__
 
@@ -152,14 +151,6 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=()) -> LoadCaseS
 def _finite_or_none(v) -> float | None:
     v = float(v)
     return v if math.isfinite(v) else None
-
-
-def _sha256_file(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], list[dict]]:
@@ -277,7 +268,7 @@ def build_summary(analysis, config, *, sea_states, load_cases: LoadCaseStageResu
             "config": str(config.path),
             "config_sha256": config.sha256,
             "hull_file": str(config.hull_file),
-            "hull_sha256": _sha256_file(config.hull_file),
+            "hull_sha256": sha256_file(config.hull_file),
             "overrides": dict(overrides or {}),
             "reference": config.section("reference"),
             "generator": config.section("generator"),

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import abc
 import datetime as _dt
-import hashlib
 import inspect
 import json
 import logging
@@ -40,7 +39,7 @@ from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 from typing import Any, ClassVar, Iterable, Mapping, Sequence
 
-from swath_fe._io import write_text_atomic
+from swath_fe._io import sha256_file, write_text_atomic
 from swath_fe.loadcases.container import LoadCaseSet
 
 LOG = logging.getLogger(__name__)
@@ -237,14 +236,6 @@ def get_exporter(name: str) -> type[Exporter]:
     raise ValueError(msg)
 
 
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def _json_safe(value: Any) -> Any:
     # Options may hold paths or numpy values; the manifest must stay valid JSON.
     return json.loads(json.dumps(value, default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o)))
@@ -307,7 +298,7 @@ def build_manifest(case_set: LoadCaseSet, *, out_dir: Path, basename: str,
                 "exporter": e["exporter"],
                 "options": _json_safe(dict(e.get("options", {}))),
                 "files": [
-                    {"path": p.relative_to(out_dir).as_posix(), "bytes": p.stat().st_size, "sha256": _sha256(p)}
+                    {"path": p.relative_to(out_dir).as_posix(), "bytes": p.stat().st_size, "sha256": sha256_file(p)}
                     for p in e["files"]
                 ],
             }
