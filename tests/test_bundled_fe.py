@@ -199,3 +199,26 @@ def test_bundled_nastran_loads_sum_to_the_manifest(bundled):
         # 10 significant digits per card: the sums agree to 1e-9 of the gross load
         assert np.allclose(fp, r["pressure_force"], rtol=0, atol=1e-9 * r["load_scale"])
         assert np.allclose(fn, r["nodal_force"], rtol=0, atol=1e-9 * r["load_scale"])
+
+
+def test_element_sets_keep_file_order_whatever_the_hash_seed():
+    """The deck a run writes must not depend on PYTHONHASHSEED: the element sets read from
+    the bundled model come out in the order of the file (a set union used to reorder them
+    from run to run, so two identical runs wrote different .inp/.vtu files)."""
+    import os
+    import subprocess
+    import sys
+    root = Path(__file__).resolve().parents[1]
+    code = ("from swath_fe.loadcases.readers import read_target_mesh;"
+            "print(list(read_target_mesh('examples/swath4_fe.inp').cell_sets))")
+    outs = []
+    for seed in ("1", "2", "3"):
+        env = dict(os.environ, PYTHONHASHSEED=seed)
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                           check=True, cwd=root)
+        outs.append(r.stdout)
+    assert outs[0] == outs[1] == outs[2]
+    names = eval(outs[0])
+    text = (root / "examples/swath4_fe.inp").read_text().upper()
+    first_seen = [text.index(f"ELSET={n.upper()}") for n in names]
+    assert first_seen == sorted(first_seen), names

@@ -132,7 +132,9 @@ class _Builder:
             return out
 
         cell_sets = {}
-        for name in set(self.sets) | set(self.set_refs):
+        # file order, not set order: a set union's order follows the string hash, which
+        # changes from run to run and made the written decks differ between runs
+        for name in dict.fromkeys([*self.sets, *self.set_refs]):
             ids = [face_of[e] for e in sorted(resolve(name)) if e in face_of]
             if ids:
                 cell_sets[_set_name(name)] = np.array(ids, dtype=np.int64)
