@@ -319,7 +319,7 @@ def write_inp(mesh: TargetMesh, path: Path, *, header: str = "") -> None:
     """Write the mesh as a CalculiX/Abaqus shell deck without steps: nodes, S4/S3
     elements, one ELSET per cell set, *SHELL SECTION per part, steel.  This is what
     :func:`swath_fe.loadcases.read_target_mesh` reads back (thickness per set)."""
-    from swath_fe._io import write_text_atomic
+    from swath_fe.files import write_text_atomic
 
     L = ["*HEADING", header or "swath-fe whole-ship FE model", "** units: m; normals of set WETTED point into the water",
          "*NODE, NSET=NALL"]
@@ -354,7 +354,7 @@ def params_from_config(config: Path) -> SwathParams:
 
 def quality(mesh: TargetMesh) -> dict:
     """Size and shape figures: counts, quad share, aspect ratio, warp, components."""
-    from swath_fe_plugins._fe_common import connected_components
+    from swath_fe_plugins.fe_decks import connected_components
 
     pts = mesh.points
     q = [c for t, c in mesh.cells if t == "quad"]

@@ -21,7 +21,7 @@ and the long-period roll resonance are inside the grid.  Then:
 * ``significant_amplitudes_pm.png``: significant amplitudes of M, V2, V3
   against Hs in Pierson-Moskowitz seas for all ships (Figs. 20-22);
 * ``summary.txt`` and ``summary.json``: the closing metrics of
-  :func:`swath_fe.report_scales.closing_metrics`.
+  :func:`swath_fe.curphey_lee_scales.closing_metrics`.
 
 Near-trapped gap resonances (2D modes of the representative section, found by
 :func:`swath_fe.hydro.resonance.find_resonances`) are drawn as red dotted lines
@@ -76,7 +76,7 @@ class ShipResult:
     """One ship's analysis plus the low-frequency tail, concatenated for plotting."""
 
     def __init__(self, key, analysis, tail, cfg):
-        from swath_fe.report_scales import ReportScales, closing_metrics, overall_beam
+        from swath_fe.curphey_lee_scales import ReportScales, closing_metrics, overall_beam
 
         self.key = key
         self.a = analysis
@@ -211,7 +211,7 @@ def mark_natural(ax, ship, modes=("heave", "roll"), x_max=None):
 
 def robust_top(ship, x, curves, x_max):
     """Upper y-limit ignoring the samples next to the 2D near-trapped gap modes."""
-    from swath_fe.report_scales import resonance_mask
+    from swath_fe.curphey_lee_scales import resonance_mask
 
     keep = ~resonance_mask(_omega_of(ship, x), ship.a.resonances, N_WIDTHS)
     keep &= x <= x_max
@@ -239,7 +239,7 @@ def right_axis(ax, factor, label):
 
 
 def save(fig, path):
-    from swath_fe._io import atomic_path
+    from swath_fe.files import atomic_path
 
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
@@ -302,7 +302,7 @@ def fig_midpoint_component(ship, comp, out):
 
 def fig_motions(ship, out):
     import matplotlib.pyplot as plt
-    from swath_fe.report_scales import heave_nondim, roll_nondim
+    from swath_fe.curphey_lee_scales import heave_nondim, roll_nondim
 
     x = ship.lob
     x_max = max(X_MAX_LOADS, min(1.25 * ship.metrics.get("roll_lambda_over_bm", 0.0) if
@@ -391,7 +391,7 @@ def fig_three_locations(ship, out):
 def decomposition_at_peak(ship, model):
     """Shares of |M| at the midpoint M diffraction peak: incident, diffracted,
     restrained body, heave (the report's Fig. 23 components)."""
-    from swath_fe.report_scales import diffraction_peak
+    from swath_fe.curphey_lee_scales import diffraction_peak
 
     src = ship.sources(MID, "M", model)
     total = sum(src.values())
@@ -450,7 +450,7 @@ def fig_decomposition(ship, out):
 
 def significant_amplitudes(ship, hs):
     """{comp: (significant amplitudes (k,), max energy fraction outside the grid)}."""
-    from swath_fe.report_scales import resonance_mask
+    from swath_fe.curphey_lee_scales import resonance_mask
     from swath_fe.spectra import PiersonMoskowitz, SpectralGridWarning, significant_amplitude_vs_hs
 
     keep = ~resonance_mask(ship.omega, ship.a.resonances, N_WIDTHS)
@@ -584,7 +584,7 @@ def summary_text(ships, sig_table):
         lines.append(f"  {s.name:10s} (largest PM energy fraction outside the grid: "
                      f"{t['max_wave_energy_outside_grid']:.2%}, at Hs = {t['hs'][int(np.argmax(t['wave_energy_outside_grid']))]:g} m)")
     lines.append("")
-    lines.append("Scales: L = length overall (the report's figures' convention; see swath_fe.report_scales), "
+    lines.append("Scales: L = length overall (the report's figures' convention; see swath_fe.curphey_lee_scales), "
                  "A_p = one demihull's side area, A_w = both struts' waterplane.")
     for s in ships:
         sc = s.scales
@@ -693,7 +693,7 @@ def main(argv=None):
     import matplotlib
 
     matplotlib.use("Agg")
-    from swath_fe._io import write_text_atomic
+    from swath_fe.files import write_text_atomic
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="out/figures", type=Path)

@@ -20,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from swath_fe._io import atomic_path, write_text_atomic  # noqa: E402
+from swath_fe.files import atomic_path, write_text_atomic  # noqa: E402
 from swath_fe.hydro import MODES, Section, solve  # noqa: E402
 from swath_fe.hydro.resonance import find_resonances  # noqa: E402
 from swath_fe.hydro.shapes import circle_strut  # noqa: E402

@@ -44,7 +44,7 @@ import numpy as np
 from .geometry import KIND_DRY, Hull
 from .hydro.resonance import Resonance, find_resonances
 from .hydro.strips import StripSolution, solve_stations
-from .loads import COMPONENTS, Cut, CutLoads, cut_loads
+from .cut_loads import COMPONENTS, Cut, CutLoads, cut_loads
 from .mass import MassConfig, ShipMass, build_ship_mass, section_layout
 from .motions import Motions, solve_2d, solve_strip
 from .model2d import midship_index, model_inputs
@@ -247,7 +247,7 @@ def overall_max_beam(stations) -> float:
     """B_m, the report's beam scale: the largest overall breadth of the
     wetted sections, m (for a twin hull: hull separation + one demihull's
     maximum beam; for a monohull its beam)."""
-    from .report_scales import overall_beam
+    from .curphey_lee_scales import overall_beam
 
     return overall_beam(stations)
 

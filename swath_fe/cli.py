@@ -19,7 +19,7 @@ the library about the hull's physics, e.g. an unstable hull); 130 interrupted
 (Ctrl-C); 143 terminated (SIGTERM; 129 for SIGHUP).  Every input is checked
 before the analysis starts (:func:`check_inputs`, also run by ``validate``),
 and ``run`` writes its output directory as one unit
-(:func:`swath_fe._io.staged_directory`).  Warnings are one line
+(:func:`swath_fe.files.staged_directory`).  Warnings are one line
 ``warning: <message>`` on stderr.
 ``--verbose`` logs at INFO level and re-raises errors with their traceback.
 
@@ -44,7 +44,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from swath_fe._io import schema_path, sha256_file
+from swath_fe.conventions import COMPONENTS, STANDARD_CUTS
+from swath_fe.files import schema_path, sha256_file
 
 from swath_fe import __version__
 
@@ -54,8 +55,7 @@ PROG = "swath-fe"
 SUMMARY_NAME = "summary.json"
 SUMMARY_VERSION = 1
 SUMMARY_SCHEMA_PATH = schema_path("summary.schema.json")
-LOCATIONS = ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline")
-COMPONENTS = ("V2", "V3", "M")
+LOCATIONS = STANDARD_CUTS
 EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
@@ -200,7 +200,7 @@ def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], 
     damping linearised on that sea state's roll-velocity standard deviation
     (:meth:`swath_fe.analysis.Analysis.sea_state_model`).  The peaks are of
     the regular-wave transfer functions, away from the near-trapped gap
-    resonances and isolated spikes (:func:`swath_fe.report_scales.diffraction_peak`).
+    resonances and isolated spikes (:func:`swath_fe.curphey_lee_scales.diffraction_peak`).
 
     Parameters
     ----------
@@ -239,7 +239,7 @@ def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], 
         if "gamma" in ss.parameters:
             row["gamma"] = float(ss.parameters["gamma"])
         rows.append(row)
-    from swath_fe.report_scales import diffraction_peak
+    from swath_fe.curphey_lee_scales import diffraction_peak
 
     ss_models = [analysis.sea_state_model(ss.spectrum) for ss in sea_states]
     for row, (_, _, lin) in zip(rows, ss_models):
@@ -318,7 +318,7 @@ def build_summary(analysis, config, *, sea_states, load_cases: LoadCaseStageResu
     dict
         Plain JSON values (no NaN).
     """
-    from swath_fe.loadcases import PHASE_REFERENCE, TIME_CONVENTION
+    from swath_fe.conventions import PHASE_REFERENCE, TIME_CONVENTION
 
     loads, rows, stat_notes, failures = load_statistics(analysis, sea_states)
     hydro, ship = analysis.hydrostatics, analysis.mass
@@ -562,7 +562,7 @@ def check_inputs(cfg, overrides: dict | None = None, *, out_dir: Path | None = N
     UsageError
         The first problem, one line naming the file, the key and the value.
     """
-    from swath_fe._io import check_output_dir
+    from swath_fe.files import check_output_dir
 
     try:
         if out_dir is not None:
@@ -585,7 +585,7 @@ def cmd_validate(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from swath_fe._io import staged_directory, write_text_atomic
+    from swath_fe.files import staged_directory, write_text_atomic
     from swath_fe.analysis import analyse
 
     cfg = _load_config(args.config)
@@ -613,7 +613,7 @@ def cmd_run(args) -> int:
         # anything is written.
         a3 = _run_3d(args, cfg, analysis, inputs.mass)
     from swath_fe.report import write_report
-    from swath_fe.results_io import write_results_hdf5
+    from swath_fe.results_file import write_results_hdf5
 
     # Every output is written into a staging directory beside DIR, which then
     # replaces DIR in one rename: a run that fails or is killed on the way
@@ -680,7 +680,7 @@ def _run_3d(args, cfg, analysis, mass):
 
 
 def cmd_sections(args) -> int:
-    from swath_fe._io import atomic_path
+    from swath_fe.files import atomic_path
     from swath_fe.geometry import KIND_DRY, Hull, slice_mesh
 
     if args.n < 1:
@@ -757,7 +757,7 @@ def _sweep_status(r: dict) -> str:
 
 
 def cmd_sweep(args) -> int:
-    from swath_fe._io import check_output_dir
+    from swath_fe.files import check_output_dir
     from swath_fe.sweep import load_sweep, run_sweep
 
     for opt, v in (("--workers", args.workers), ("--dask-workers", args.dask_workers)):

@@ -39,7 +39,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from swath_fe._io import schema_path
+from swath_fe.files import schema_path
 
 LOG = logging.getLogger(__name__)
 
@@ -341,7 +341,7 @@ def _check_load_cases(data: dict, path: Path) -> None:
     """The ``[load_cases]`` and ``[output]`` checks a schema cannot express:
     the design response names a cut and a component, the target mesh exists
     and has a format we read, and load cases have somewhere to go."""
-    from swath_fe.loads import COMPONENTS, STANDARD_CUTS
+    from swath_fe.conventions import COMPONENTS, STANDARD_CUTS
 
     lc = data.get("load_cases", {})
     if not lc.get("enabled", True):

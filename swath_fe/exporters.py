@@ -39,7 +39,7 @@ from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 from typing import Any, ClassVar, Iterable, Mapping, Sequence
 
-from swath_fe._io import remove_temp_debris, sha256_file, write_text_atomic
+from swath_fe.files import remove_temp_debris, sha256_file, write_text_atomic
 from swath_fe.loadcases.container import LoadCaseSet
 
 LOG = logging.getLogger(__name__)
@@ -91,7 +91,7 @@ class Exporter(abc.ABC):
     def export(self, case_set: LoadCaseSet, out_dir: Path, *, basename: str, **options: Any) -> list[Path]:
         """Write ``case_set`` under ``out_dir`` and return the paths written.
 
-        Contract: every file is written atomically (``swath_fe._io.atomic_path``),
+        Contract: every file is written atomically (``swath_fe.files.atomic_path``),
         so a failure leaves no partial file at any returned path; file names start
         with ``basename``; all files lie inside ``out_dir``; unknown ``options``
         raise ``TypeError``.

@@ -1,7 +1,7 @@
 """Rigid-body motions in beam waves: the report's 2D model and strip-wise 3D.
 
 Both models are built from the same discrete pieces the loads use, so the
-free-body cuts of :mod:`swath_fe.loads` balance exactly when the motions
+free-body cuts of :mod:`swath_fe.cut_loads` balance exactly when the motions
 solve these equations (theory.md sections 3 and 4):
 
 * inertia and gravity of the mass elements of :class:`swath_fe.mass.SectionMass`
@@ -195,7 +195,7 @@ def transfer_matrix(x: float) -> np.ndarray:
     return T
 
 
-def _natural_periods(omega, M, A, C, modes):
+def coupled_periods(omega, M, A, C, modes):
     """Undamped natural periods from det[C - w^2 (M + A(w))] = 0 per mode.
 
     For each frequency the generalized eigenvalues lambda of (C, M + A(w))
@@ -248,7 +248,7 @@ def _natural_periods(omega, M, A, C, modes):
     return out, sorted(extrapolated)
 
 
-def _uncoupled_periods(omega, M, A, C, modes):
+def uncoupled_periods(omega, M, A, C, modes):
     """Uncoupled undamped natural periods 2 pi / w_n, w_n^2 = C_ii / (M_ii + A_ii(w_n)).
 
     Parameters
@@ -285,7 +285,10 @@ def _uncoupled_periods(omega, M, A, C, modes):
     return out, extra
 
 
-def _period_notes(coupled_extra, uncoupled_extra):
+def period_notes(coupled_extra, uncoupled_extra):
+    """Notes (tuple of str) for the natural periods that lie outside the frequency grid
+    and were estimated; ``*_extra``: mode names from :func:`coupled_periods` /
+    :func:`uncoupled_periods`."""
     return tuple([f"{k} natural period (coupled) outside the frequency range (estimated)" for k in coupled_extra]
                  + [f"{k} natural period (uncoupled) outside the frequency range (estimated)" for k in uncoupled_extra])
 
@@ -324,9 +327,9 @@ def solve_2d(sol, sm: SectionMass, *, length: float = 1.0, rho: float | None = N
     w = sol.omega
     Z = -(w**2)[:, None, None] * (M + sol.added_mass) - 1j * w[:, None, None] * sol.damping + C
     rao = np.linalg.solve(Z, sol.excitation[..., None])[..., 0]
-    coupled, extra = _natural_periods(w, M, sol.added_mass, C, MODES_2D)
-    nat, extra_u = _uncoupled_periods(w, M, sol.added_mass, C, MODES_2D)
-    return Motions(notes=_period_notes(extra, extra_u), coupled_natural_periods=coupled,
+    coupled, extra = coupled_periods(w, M, sol.added_mass, C, MODES_2D)
+    nat, extra_u = uncoupled_periods(w, M, sol.added_mass, C, MODES_2D)
+    return Motions(notes=period_notes(extra, extra_u), coupled_natural_periods=coupled,
         omega=w, modes=MODES_2D, rao=rao, natural_periods=nat, model="2d",
         mass_matrix=M * length, restoring=C * length, added_mass=sol.added_mass * length,
         damping=sol.damping * length, excitation=sol.excitation * length, length=float(length),
@@ -398,8 +401,8 @@ def solve_strip(strips, ship: ShipMass, *, rho: float | None = None, g: float | 
     # Yaw has neither restoring nor (at zero speed) much damping at long
     # waves; solve in the least-squares sense only if singular.
     rao = np.linalg.solve(Z, F[..., None])[..., 0]
-    coupled, extra = _natural_periods(w, M, A, C, MODES_3D)
-    nat, extra_u = _uncoupled_periods(w, M, A, C, MODES_3D)
+    coupled, extra = coupled_periods(w, M, A, C, MODES_3D)
+    nat, extra_u = uncoupled_periods(w, M, A, C, MODES_3D)
     length = float(np.sum(strips.dx))
-    return Motions(notes=_period_notes(extra, extra_u), coupled_natural_periods=coupled, omega=w, modes=MODES_3D, rao=rao, natural_periods=nat, model="strip",
+    return Motions(notes=period_notes(extra, extra_u), coupled_natural_periods=coupled, omega=w, modes=MODES_3D, rao=rao, natural_periods=nat, model="strip",
                    mass_matrix=M, restoring=C, added_mass=A, damping=B, excitation=F, length=length)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._io import write_text_atomic
+from .files import write_text_atomic
 
 LOG = logging.getLogger(__name__)
 

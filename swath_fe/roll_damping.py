@@ -181,7 +181,7 @@ def with_roll_damping(sol, beta):
     levels = getattr(sol, "levels", None)
     if levels:
         # A Richardson-extrapolated solution: its cut loads are combined from
-        # the two levels' own pressures (swath_fe.loads), so the levels carry
+        # the two levels' own pressures (swath_fe.cut_loads), so the levels carry
         # the drag pressure too, and the damping increment is the same
         # combination of the levels' increments.
         from .hydro.richardson import combine
@@ -195,15 +195,15 @@ def with_roll_damping(sol, beta):
         # the smallest smooth correction (a . (n2, n3, n4), on the whole
         # section and on its y > 0 part) making the fine panels' resultants the
         # combination of the levels' ones, as hydro.richardson.consistent_pressure does
-        from .hydro.richardson import _force_weights, combine
+        from .hydro.richardson import force_weights, combine
 
         def res6(lv):
             sh, _ = contour_roll_shape(lv)
-            return sh @ _force_weights(lv.panels)  # (6,)
+            return sh @ force_weights(lv.panels)  # (6,)
 
         t6 = combine(*(np.broadcast_to(res6(lv), (sol.omega.size, 6)) for lv in (levels[1], levels[0])),
                      sol.richardson_weight)[0]
-        Wf = _force_weights(sol.panels)
+        Wf = force_weights(sol.panels)
         G = Wf / sol.panels.lengths[:, None]
         A = Wf.T @ G
         resid = 1j * (sol.omega * beta)[:, None] * (t6 - s @ Wf)  # (n_omega, 6)

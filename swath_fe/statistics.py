@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .loads import COMPONENTS, STANDARD_CUTS
+from .cut_loads import COMPONENTS, STANDARD_CUTS
 from .spectra import Bretschneider, Jonswap
 from .spectra import PiersonMoskowitz, PoleTerm, response_statistics
 

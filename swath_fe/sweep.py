@@ -48,9 +48,9 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from ._io import atomic_path, write_text_atomic
-from .hydro.strips import _single_thread_blas_env as _blas_single
-from .hydro.strips import process_pool
+from .files import atomic_path, write_text_atomic
+from .procpool import single_thread_blas
+from .procpool import process_pool
 
 LOG = logging.getLogger(__name__)
 
@@ -457,7 +457,7 @@ def run_sweep(spec: SweepSpec, out_dir, *, workers: int | None = None, scheduler
                 if scheduler:
                     client = stack.enter_context(Client(scheduler))
                 else:
-                    stack.enter_context(_blas_single())
+                    stack.enter_context(single_thread_blas())
                     cluster = stack.enter_context(LocalCluster(n_workers=int(dask_workers), threads_per_worker=1,
                                                                processes=True, dashboard_address=None))
                     client = stack.enter_context(Client(cluster))

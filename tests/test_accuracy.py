@@ -142,7 +142,7 @@ from dataclasses import replace  # noqa: E402
 from helpers_geometry import PrismaticTwin  # noqa: E402
 from swath_fe.analysis import AnalysisSettings, analyse, judged_frequencies  # noqa: E402
 from swath_fe.geometry import Hull  # noqa: E402
-from swath_fe.loads import COMPONENTS, STANDARD_CUTS  # noqa: E402
+from swath_fe.conventions import COMPONENTS, STANDARD_CUTS  # noqa: E402
 from swath_fe.mass import MassConfig  # noqa: E402
 
 PRISM = PrismaticTwin(length=40.0, yc=6.0, zc=-4.0, radius=1.5, width=0.8, top=4.0, n_arc=120)
@@ -203,7 +203,7 @@ def test_strip_estimate_is_honest_and_the_default_accurate(prism_runs):
 
 
 def test_estimates_are_stored_and_reported(prism_runs, tmp_path):
-    from swath_fe.results_io import read_results_hdf5, write_results_hdf5
+    from swath_fe.results_file import read_results_hdf5, write_results_hdf5
 
     a, _ = prism_runs
     for name, (x, e) in _responses(a).items():

@@ -14,7 +14,7 @@ from helpers_geometry import PrismaticTwin
 from swath_fe.analysis import AnalysisSettings, analyse
 from swath_fe.geometry import Hull
 from swath_fe.mass import MassConfig
-from swath_fe.results_io import read_results_hdf5, write_results_hdf5
+from swath_fe.results_file import read_results_hdf5, write_results_hdf5
 from swath_fe.spectra import PiersonMoskowitz, response_statistics
 from swath_fe.statistics import SeaState, fit_pole_terms, load_statistics
 
@@ -162,8 +162,8 @@ def test_results_file_round_trip(adaptive, tmp_path):
     import json
 
     import jsonschema
-    from swath_fe._io import schema_path
-    from swath_fe_plugins.hdf5_ import describe_hdf5
+    from swath_fe.files import schema_path
+    from swath_fe_plugins.hdf5_loadcases import describe_hdf5
 
     schema = json.loads(schema_path("results.schema.json").read_text())
     jsonschema.validate(describe_hdf5(p), schema)

@@ -108,7 +108,7 @@ def test_unbalanced_loads_reactions_equal_minus_resultant(ccx, box, tmp_path, of
 def test_explicit_supports_and_s4r(ccx, box, tmp_path):
     mesh, label = box
     cs = make_case_set(mesh, label, phases=(45.0,), with_forces=False)
-    from swath_fe_plugins._fe_common import choose_supports
+    from swath_fe_plugins.fe_decks import choose_supports
 
     auto = choose_supports(cs)
     reactions, _ = run_ccx(ccx, cs, tmp_path, quad_element="S4R", supports=list(auto.nodes))

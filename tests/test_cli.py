@@ -167,7 +167,7 @@ def test_run_peak_matches_the_library(tmp_path, twin_stl, capsys):
     doc = json.loads((tmp_path / "o" / "summary.json").read_text())
     cfg = load_config(cfg_path)
     a = analyse(cfg.hull(), cfg.settings(workers=1), cfg.mass())
-    from swath_fe.report_scales import diffraction_peak
+    from swath_fe.curphey_lee_scales import diffraction_peak
 
     H = a.loads.total("crossdeck_midpoint", "M")
     # the summary's peak skips gap-resonance spikes (known resonances and

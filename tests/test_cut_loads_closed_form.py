@@ -53,7 +53,8 @@ from swath_fe.hydro import Section, solve
 # integrate over (solvers that Richardson-extrapolate by default take
 # richardson=False for it).
 SINGLE_LEVEL = {"richardson": False} if "richardson" in inspect.signature(solve).parameters else {}
-from swath_fe.loads import SOURCES, Cut, cut_loads
+from swath_fe.conventions import SOURCES
+from swath_fe.cut_loads import Cut, cut_loads
 from swath_fe.mass import SectionMass
 from swath_fe.motions import solve_2d
 

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 import swath_fe.exporters as ex
-from swath_fe._io import atomic_path
+from swath_fe.files import atomic_path
 from swath_fe.loadcases import LoadCase, LoadCaseSet, TargetMesh, equilibrium_residual
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -280,7 +280,7 @@ def test_arrays_are_read_only(case_set):
 # --------------------------------------------------------------------------------------
 THIRD_PARTY_MODULE = '''
 from pathlib import Path
-from swath_fe._io import atomic_path
+from swath_fe.files import atomic_path
 from swath_fe.exporters import Exporter
 
 class CsvExporter(Exporter):
@@ -456,7 +456,7 @@ def test_vtu_and_xdmf_round_trip(case_set, tmp_path):
 
 
 def test_hdf5_layout_schema_and_round_trip(case_set, tmp_path):
-    from swath_fe_plugins.hdf5_ import describe_hdf5, read_hdf5
+    from swath_fe_plugins.hdf5_loadcases import describe_hdf5, read_hdf5
 
     (path,) = ex.get_exporter("hdf5")().export(case_set, tmp_path, basename="b")
     desc = describe_hdf5(path)
@@ -641,7 +641,7 @@ def test_failing_exporter_leaves_no_file(monkeypatch, case_set, tmp_path):
 
 
 def test_hdf5_failure_mid_write_leaves_nothing(monkeypatch, case_set, tmp_path):
-    import swath_fe_plugins.hdf5_ as h5mod
+    import swath_fe_plugins.hdf5_loadcases as h5mod
 
     real = h5mod._write
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from swath_fe.loadcases import read_target_mesh
-from swath_fe_plugins._fe_common import connected_components
+from swath_fe_plugins.fe_decks import connected_components
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "examples"))

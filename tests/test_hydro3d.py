@@ -245,7 +245,7 @@ def twin_hull():
 def test_panel_path_on_strip_panels_reproduces_the_strip_pipeline():
     """The backend interface carries everything the loads need: motions and
     cut loads computed by swath_fe.hydro3d from the strip backend's panel
-    pressures equal those of swath_fe.motions / swath_fe.loads on a tapered
+    pressures equal those of swath_fe.motions / swath_fe.cut_loads on a tapered
     hull (SWATH 4), to round-off, for every cut, source and station."""
     from swath_fe.analysis import load_example, analyse
     from swath_fe.hydro3d.analysis3d import cut_loads_3d, solve_motions

@@ -18,7 +18,8 @@ import pytest
 from swath_fe.hydro import Section, solve
 from swath_fe.hydro.shapes import circle_strut
 from swath_fe.hydro.strips import solve_stations
-from swath_fe.loads import COMPONENTS, SOURCES, Cut, cut_loads
+from swath_fe.conventions import COMPONENTS, SOURCES
+from swath_fe.cut_loads import Cut, cut_loads
 from swath_fe.mass import MassConfig, build_ship_mass, section_layout
 from swath_fe.motions import solve_2d, solve_strip
 

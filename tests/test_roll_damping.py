@@ -22,7 +22,7 @@ import pytest
 from swath_fe.hydro import Section
 from swath_fe.hydro.shapes import circle_strut
 from swath_fe.hydro.strips import solve_stations
-from swath_fe.loads import cut_loads
+from swath_fe.cut_loads import cut_loads
 from swath_fe.mass import MassConfig, build_ship_mass, section_layout
 from swath_fe.motions import solve_2d
 from swath_fe.roll_damping import (

@@ -53,7 +53,7 @@ def test_a_failed_rewrite_leaves_the_previous_output_whole(first_run, monkeypatc
     """The run dies after the load cases (and results.h5) are written: the old
     directory is untouched, byte for byte, and no staging directory is left."""
     import swath_fe.report
-    import swath_fe.results_io
+    import swath_fe.results_file
 
     cfg, out, before = first_run
     cfg.write_text(cfg.read_text().replace("n = 8", "n = 10"))  # a different run: 10 stations
@@ -62,7 +62,7 @@ def test_a_failed_rewrite_leaves_the_previous_output_whole(first_run, monkeypatc
         raise RuntimeError("disk full")
 
     if where == "results":
-        monkeypatch.setattr(swath_fe.results_io, "write_results_hdf5", die)
+        monkeypatch.setattr(swath_fe.results_file, "write_results_hdf5", die)
     else:
         monkeypatch.setattr(swath_fe.report, "write_report", die)
     code, _, err = run_cli(capsys, "run", cfg, "--out", out, "--workers", 1, "--quiet")
@@ -109,7 +109,7 @@ def test_out_through_a_symlink_replaces_the_target_directory(first_run, tmp_path
 
 KILL_AFTER_RESULTS = """
 import os, sys
-import swath_fe.results_io as rio
+import swath_fe.results_file as rio
 from swath_fe import cli
 real = rio.write_results_hdf5
 def write_then_die(*a, **k):

@@ -6,7 +6,7 @@ Files, for ``basename = B``:
   quadrilaterals), element sets, ``*MATERIAL``, ``*SHELL SECTION`` per thickness,
   3-2-1 ``*BOUNDARY`` supports for EACH connected component of the mesh on the node
   set ``SUPPORTS`` (and ``SUPPORTS_C<k>`` per component when there are several;
-  see :func:`swath_fe_plugins._fe_common.plan_supports`), and one ``*STEP`` /
+  see :func:`swath_fe_plugins.fe_decks.plan_supports`), and one ``*STEP`` /
   ``*STATIC`` per case that ``*INCLUDE``s the case's loads and prints the support
   reactions with ``*NODE PRINT, NSET=SUPPORTS, TOTALS=YES`` (``RF``).
 * ``B_<case>.loads.inp`` per case -- ``*DLOAD, OP=NEW`` face pressures and
@@ -61,11 +61,11 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from swath_fe._io import atomic_path
+from swath_fe.files import atomic_path
 from swath_fe.exporters import Exporter
 from swath_fe.loadcases.container import LoadCaseSet
 
-from ._fe_common import SupportPlan, material, plan_supports, thickness_groups
+from .fe_decks import SupportPlan, material, plan_supports, thickness_groups
 
 LOG = logging.getLogger(__name__)
 

@@ -28,11 +28,11 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from swath_fe._io import atomic_path
+from swath_fe.files import atomic_path
 from swath_fe.exporters import Exporter
 from swath_fe.loadcases.container import LoadCaseSet
 
-from ._fe_common import material, plan_supports, thickness_groups
+from .fe_decks import material, plan_supports, thickness_groups
 
 LOG = logging.getLogger(__name__)
 

@@ -24,8 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..conventions import wavelength
+from ..validators import positive
 from .section import Section
-from .solver import _Problem, _check_positive
+from .solver import SectionProblem
 
 LOG = logging.getLogger(__name__)
 
@@ -79,7 +81,7 @@ class Resonance:
 
 
 class _EigenTracker:
-    def __init__(self, prob: _Problem, g: float, cls: int):
+    def __init__(self, prob: SectionProblem, g: float, cls: int):
         self.prob, self.g, self.cls = prob, g, cls
         self.calls = 0
 
@@ -127,7 +129,7 @@ def _refine(tr: _EigenTracker, w0: float, lam0: complex, span: float, max_iter: 
     return wp
 
 
-def _mode_response(prob: _Problem, g: float, cls: int, w: float) -> complex:
+def _mode_response(prob: SectionProblem, g: float, cls: int, w: float) -> complex:
     """Radiation force integral of the class's leading mode at frequency w:
     sum phi n L over the half body for heave (even/unmirrored: sway is also
     fine there) or sway (odd).  Analytic in w with the resonance's pole."""
@@ -143,7 +145,7 @@ def _mode_response(prob: _Problem, g: float, cls: int, w: float) -> complex:
     return complex(np.sum(phi[:, 0] * nrm[:, k] * prob.body.lengths))
 
 
-def _refine_response(prob: _Problem, g: float, cls: int, wp: complex, max_iter: int = 12) -> complex:
+def _refine_response(prob: SectionProblem, g: float, cls: int, wp: complex, max_iter: int = 12) -> complex:
     """Pole of the computed response itself: zero of 1/f(w) by quadratic
     fits through real samples that close in on Re(w_p)."""
     h = max(4 * abs(wp.imag), 1e-7 * abs(wp.real))
@@ -207,14 +209,14 @@ def find_resonances(
     """
     if not isinstance(section, Section):
         raise ValueError(f"section must be a swath_fe.hydro.Section, got {type(section).__name__}")
-    lo = _check_positive("omega_min", omega_min)
-    hi = _check_positive("omega_max", omega_max)
+    lo = positive("omega_min", omega_min)
+    hi = positive("omega_max", omega_max)
     if not hi > lo:
         raise ValueError(f"omega_max ({omega_max!r}) must exceed omega_min ({omega_min!r})")
     if int(n_scan) < 5:
         raise ValueError(f"n_scan must be at least 5, got {n_scan!r}")
-    g = _check_positive("g", g)
-    prob = _Problem(section, irregular_removal=irregular_removal, gap_damping=float(gap_damping), formulation=formulation)
+    g = positive("g", g)
+    prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=float(gap_damping), formulation=formulation)
     classes = ["even", "odd"] if section.mirror else ["none"]
     grid = np.linspace(lo, hi, int(n_scan))
     dw = grid[1] - grid[0]
@@ -278,7 +280,7 @@ def find_resonances(
             if q < q_min or wp.real < lo or wp.real > hi:
                 continue
             found.append(Resonance(omega=float(wp.real), q_factor=float(q), pole=complex(wp), symmetry=name,
-                                   wavelength=float(2 * np.pi * g / wp.real**2)))
+                                   wavelength=float(wavelength(wp.real, g))))
         LOG.debug("class %s: %d scan points, %d eigen solves, scale %.3g", name, len(grid), tr.calls, scale)
     found.sort(key=lambda r: r.omega)
     if richardson and found:

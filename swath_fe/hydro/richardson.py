@@ -34,7 +34,7 @@ The extrapolated :class:`SectionSolution` carries the extrapolated integrated
 quantities (added mass, damping, exciting forces, far-field amplitudes), the
 fine level's panels and pressures, its error estimates in ``error`` and the
 two raw levels in ``levels``, from which any other linear functional of the
-pressures (the cut loads of :mod:`swath_fe.loads`, demihull forces) is
+pressures (the cut loads of :mod:`swath_fe.cut_loads`, demihull forces) is
 extrapolated the same way (:func:`combine`).
 """
 
@@ -133,7 +133,7 @@ def extrapolate(coarse, fine, order: float = ORDER):
     return replace(fine, **vals, error=errs, levels=(coarse, fine), richardson_weight=w, options=opts)
 
 
-def _force_weights(panels) -> np.ndarray:
+def force_weights(panels) -> np.ndarray:
     """(n_panels, 6) float: generalized normals (n2, n3, n4) L over the whole
     section, then over the y > 0 panels."""
     gn = panels.generalized_normals() * panels.lengths[:, None]
@@ -155,8 +155,8 @@ def consistent_pressure(coarse, fine, weight, order: float = ORDER) -> np.ndarra
     balance the motions solved from those coefficients, and their deck
     section loads equal the reported cut loads.
     """
-    Wf = _force_weights(fine.panels)
-    Wc = _force_weights(coarse.panels)
+    Wf = force_weights(fine.panels)
+    Wc = force_weights(coarse.panels)
     tf = fine.pressure @ Wf  # (n_omega, 5, 6)
     tc = coarse.pressure @ Wc
     target = combine(tf, tc, weight, order)[0]

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..validators import frequencies, positive
 from .influence import WaveInfluence, rankine
 from .section import PanelSet, Section
 
@@ -246,30 +247,6 @@ class SectionSolution:
         return self.pressure[:, k, :] @ gn
 
 
-def _check_omega(omega) -> np.ndarray:
-    try:
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError(f"omega must be a real number or array of them in rad/s, got {omega!r}") from None
-    if w.ndim != 1 or w.size == 0:
-        raise ValueError(f"omega must be a non-empty 1-D array in rad/s, got shape {w.shape}")
-    bad = ~np.isfinite(w) | (w <= 0)
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise ValueError(f"omega must be finite and > 0 rad/s; omega[{i}] = {float(w[i])!r}")
-    return w
-
-
-def _check_positive(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return v
-
-
 def _panel_exp_integral(ps: PanelSet, K: float, sign: float) -> np.ndarray:
     """(n,) complex: integral over each panel of exp(K eta - i sign K xi) ds."""
     a = K * ps.start[:, 1] - 1j * sign * K * ps.start[:, 0]
@@ -283,7 +260,7 @@ def _panel_exp_integral(ps: PanelSet, K: float, sign: float) -> np.ndarray:
     return np.where(small, L * ea * (1 + 0.5 * (b - a)), val)
 
 
-class _Problem:
+class SectionProblem:
     """Frequency-independent set-up of the linear systems of one section.
 
     Two formulations share the panels, the Green function and the symmetry:
@@ -520,7 +497,7 @@ def solve(
         ``"potential"`` (default): Green's identity for the potential on the
         body.  ``"source"``: Frank's source distribution as in the report.
         Both use the same panels, Green function and twin-hull symmetry; see
-        :class:`_Problem` for why the default converges faster.
+        :class:`SectionProblem` for why the default converges faster.
     callback : callable, optional
         Called as ``callback(i, n_omega)`` after each frequency (progress bars).
     richardson : bool, default True
@@ -537,9 +514,9 @@ def solve(
     """
     if not isinstance(section, Section):
         raise ValueError(f"section must be a swath_fe.hydro.Section, got {type(section).__name__}")
-    w = _check_omega(omega)
-    rho = _check_positive("rho", rho)
-    g = _check_positive("g", g)
+    w = frequencies(omega)
+    rho = positive("rho", rho)
+    g = positive("g", g)
     try:
         eps = float(gap_damping)
     except (TypeError, ValueError):
@@ -557,7 +534,7 @@ def solve(
         coarse = solve(section.coarsened(2), w, **kw)
         fine = solve(section, w, callback=callback, **kw)  # progress counts the fine level
         return extrapolate(coarse, fine)
-    prob = _Problem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation=formulation)
+    prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation=formulation)
     body = prob.body
     nb, ng = prob.nb, prob.ng
     mirror = prob.mirror

@@ -1,9 +1,9 @@
 """Motions and free-body cut loads from a backend's panel pressures.
 
-The same physics as :mod:`swath_fe.motions` and :mod:`swath_fe.loads`, read
+The same physics as :mod:`swath_fe.motions` and :mod:`swath_fe.cut_loads`, read
 from a :class:`~swath_fe.hydro3d.backend.HydroResult` instead of strip
 sections, so a 3D panel solution feeds the same cuts, source split, result
-objects (:class:`~swath_fe.motions.Motions`, :class:`~swath_fe.loads.CutLoads`)
+objects (:class:`~swath_fe.motions.Motions`, :class:`~swath_fe.cut_loads.CutLoads`)
 and everything that consumes them (statistics, report, load cases):
 
 * mass: the strip mass model's elements (:class:`swath_fe.mass.ShipMass`;
@@ -45,9 +45,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..loads import COMPONENTS, Cut, CutLoads
+from ..conventions import COMPONENTS, frequency_of_wavelength, wavelength
+from ..cut_loads import Cut, CutLoads
 from ..mass import MassConfig, build_ship_mass, section_layout
-from ..motions import (MODES_3D, Motions, _natural_periods, _period_notes, _uncoupled_periods, mode_shapes_2d,
+from ..motions import (MODES_3D, Motions, coupled_periods, period_notes, uncoupled_periods, mode_shapes_2d,
                        transfer_matrix)
 from .backend import MODES, POTENTIALS, HydroResult, generalized_normals, mode_shapes
 
@@ -106,12 +107,12 @@ def solve_motions(hydro: HydroResult, ship, *, extra_pitch_restoring: float = 0.
     Z = -(w**2)[:, None, None] * (M + hydro.added_mass) - 1j * w[:, None, None] * hydro.damping + C
     rao = np.linalg.solve(Z, hydro.excitation[..., None])[..., 0]
     # natural_periods: each mode uncoupled (as Table 4's T_H); the coupled roots separately
-    coupled, extra = _natural_periods(w, M, hydro.added_mass, C, MODES_3D)
-    nat, extra_u = _uncoupled_periods(w, M, hydro.added_mass, C, MODES_3D)
+    coupled, extra = coupled_periods(w, M, hydro.added_mass, C, MODES_3D)
+    nat, extra_u = uncoupled_periods(w, M, hydro.added_mass, C, MODES_3D)
     return Motions(omega=w, modes=MODES_3D, rao=rao, natural_periods=nat, model=hydro.backend, mass_matrix=M,
                    restoring=C, added_mass=hydro.added_mass, damping=hydro.damping, excitation=hydro.excitation,
                    length=float(np.sum(ship.dx)), coupled_natural_periods=coupled,
-                   notes=_period_notes(extra, extra_u))
+                   notes=period_notes(extra, extra_u))
 
 
 @dataclass(frozen=True)
@@ -165,7 +166,7 @@ def _bin_weights(x, extent, edges):
 
 def _mass_parts(sm, cut: Cut, y_s: float):
     """Mass elements of one station split into P and Q, as in
-    :class:`swath_fe.loads._SectionCut`: returns (y, z, m, inP, c)."""
+    :class:`swath_fe.cut_loads._SectionCut`: returns (y, z, m, inP, c)."""
     if cut.kind == "midpoint":
         y, z, m, kind = sm.split_elements()
         return y, z, m, y > 0, (0.0, sm.h)
@@ -281,7 +282,7 @@ def choose_frequencies(omega, curves, n: int, *, g: float = 9.81, b_overall: flo
     curves : sequence of (m,) complex: strip transfer functions to follow
     """
     omega = np.asarray(omega, dtype=float)
-    lam = 2 * np.pi * g / omega**2
+    lam = wavelength(omega, g)
     lo, hi = (v * b_overall for v in lambda_range)
     order = np.argsort(lam)
     lam = lam[order]
@@ -301,7 +302,7 @@ def choose_frequencies(omega, curves, n: int, *, g: float = 9.81, b_overall: flo
     else:
         targets = np.linspace(measure[keep][0], measure[keep][-1], n)
         lam_new = np.exp(np.interp(targets, measure, s))
-    return np.unique(np.sort(np.sqrt(2 * np.pi * g / lam_new)))
+    return np.unique(np.sort(frequency_of_wavelength(lam_new, g)))
 
 
 @dataclass(frozen=True)

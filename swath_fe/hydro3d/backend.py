@@ -196,11 +196,11 @@ def strip_result(strips, *, rho: float | None = None, g: float | None = None) ->
     panels = Panels(np.vstack(cen), np.vstack(nrm), np.concatenate(area), np.concatenate(port),
                     np.vstack(hp), np.vstack(hw), np.concatenate(hport), np.vstack(ext), np.vstack(hext))
     pressure = np.concatenate(press, axis=2)
-    return _from_pressures("strip", strips.omega, pressure, panels, rho, g, np.zeros(strips.omega.size),
+    return from_pressures("strip", strips.omega, pressure, panels, rho, g, np.zeros(strips.omega.size),
                            {"stations": int(len(sols))})
 
 
-def _from_pressures(name, omega, pressure, panels, rho, g, seconds, info) -> HydroResult:
+def from_pressures(name, omega, pressure, panels, rho, g, seconds, info) -> HydroResult:
     """Coefficients and forces integrated from the panel pressures."""
     F = integrate(panels, pressure)  # (nw, 7, 5): force i of potential k
     w = np.asarray(omega, dtype=float)

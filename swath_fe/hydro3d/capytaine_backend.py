@@ -35,7 +35,7 @@ import time
 
 import numpy as np
 
-from .backend import MODES, Panels, _from_pressures, register_backend
+from .backend import MODES, Panels, from_pressures, register_backend
 from .mesh import DEFAULT_PANELS, PanelMesh, build_panel_mesh
 
 LOG = logging.getLogger(__name__)
@@ -186,7 +186,7 @@ class CapytaineBackend:
         secs = np.array([r[1] for r in results])
         info = {"panels": int(self.panels.n), "lid_panels": int(2 * len(self.mesh.lid_faces)),
                 "method": self.method, "stations": int(self.mesh.n_stations)}
-        return _from_pressures(self.name, w, pressure, self.panels, self.rho, self.g, secs, info)
+        return from_pressures(self.name, w, pressure, self.panels, self.rho, self.g, secs, info)
 
     def __getstate__(self):
         # The Capytaine body and solver are rebuilt in each worker.

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..loads import COMPONENTS
+from ..conventions import COMPONENTS, wavelength
 from .analysis3d import Analysis3D, analyse_3d, choose_frequencies, overall_beam
 
 MOTION_MODES = ("sway", "heave", "roll")
@@ -79,14 +79,14 @@ def peak_table(analysis, a3: Analysis3D, *, lambda_max: float = PEAK_RANGE_MAX) 
     resonance are skipped."""
     b = a3.b_overall
     g = analysis.settings.g
-    lam_s = 2 * np.pi * g / analysis.omega**2 / b
+    lam_s = wavelength(analysis.omega, g) / b
     lam_3 = a3.lambda_over_b
     lo, hi = float(lam_3.min()), min(float(lam_3.max()), float(lambda_max))
     excl = []
     for r in analysis.resonances:
         w0, hw = r.omega, r.half_width
-        l1 = 2 * np.pi * g / (w0 + 10 * hw) ** 2 / b
-        l2 = 2 * np.pi * g / max(w0 - 10 * hw, 1e-9) ** 2 / b
+        l1 = wavelength(w0 + 10 * hw, g) / b
+        l2 = wavelength(max(w0 - 10 * hw, 1e-9), g) / b
         excl.append((l1, l2))
     rows = []
 

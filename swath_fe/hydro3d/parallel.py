@@ -8,12 +8,17 @@ tabulated Green function and mesh set-up are paid once per process.
 from __future__ import annotations
 
 import multiprocessing
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import os
+from concurrent.futures import as_completed
+
+from ..procpool import single_thread_blas, stop_pool, worker_init
 
 _WORKER_BACKEND = None
 
 
-def _init(backend):
+def _init(backend, parent_pid):
+    # the same worker settings as every other pool: die with the parent (issue 13)
+    worker_init(parent_pid)
     global _WORKER_BACKEND
     _WORKER_BACKEND = backend
 
@@ -66,15 +71,20 @@ def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=No
             if callback:
                 callback(i + 1, n)
         return out
-    from ..hydro.strips import _single_thread_blas_env
+    from concurrent.futures import ProcessPoolExecutor
 
-    with _single_thread_blas_env(), ProcessPoolExecutor(
-        max_workers=min(workers, n), mp_context=multiprocessing.get_context("spawn"),
-        initializer=_init, initargs=(backend,),
-    ) as pool:
-        futs = {pool.submit(_solve_in_worker, w): i for i, w in enumerate(omega)}
-        for done, f in enumerate(as_completed(futs), 1):
-            out[futs[f]] = f.result()
-            if callback:
-                callback(done, n)
+    with single_thread_blas():
+        pool = ProcessPoolExecutor(max_workers=min(workers, n), mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_init, initargs=(backend, os.getpid()))
+        try:
+            futs = {pool.submit(_solve_in_worker, w): i for i, w in enumerate(omega)}
+            for done, f in enumerate(as_completed(futs), 1):
+                out[futs[f]] = f.result()
+                if callback:
+                    callback(done, n)
+        except BaseException:
+            # an error or Ctrl-C ends the workers now, not after the queued frequencies
+            stop_pool(pool)
+            raise
+        pool.shutdown(wait=True)
     return out

@@ -215,7 +215,7 @@ def response_at(analysis, omega, *, cut: str = "crossdeck_midpoint", component: 
 
     The stations are re-solved at ``omega`` with the analysis' settings and mass
     (:func:`swath_fe.hydro.strips.solve_stations`, then :func:`swath_fe.motions.solve_strip`
-    or :func:`~swath_fe.motions.solve_2d` and :func:`swath_fe.loads.cut_loads`): no
+    or :func:`~swath_fe.motions.solve_2d` and :func:`swath_fe.cut_loads.cut_loads`): no
     interpolation in frequency.
     """
     from .mapping import frequency_data  # local: mapping imports this module

@@ -39,6 +39,8 @@ from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 
+from ..conventions import PHASE_REFERENCE, TIME_CONVENTION
+
 LOG = logging.getLogger(__name__)
 
 #: Cell types of a target mesh and their node counts.
@@ -49,10 +51,6 @@ MESHIO_TYPES: Mapping[str, str] = MappingProxyType({"tri": "triangle", "quad": "
 #: Relative area below which a face counts as degenerate (fraction of the mean area).
 DEGENERATE_AREA_RTOL = 1e-12
 
-#: Time convention of every complex amplitude in the project (theory.md section 1).
-TIME_CONVENTION = "x(t) = Re[X exp(-i omega t)]"
-#: Phase reference of every load case (theory.md section 1).
-PHASE_REFERENCE = "wave crest at y = 0 (incident wave eta = A cos(K y - omega t))"
 #: Units of the container's arrays.
 UNITS: Mapping[str, str] = MappingProxyType(
     {

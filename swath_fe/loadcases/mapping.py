@@ -170,7 +170,7 @@ def frequency_data(analysis, omega=None, *, model: str = "strip", with_loads: bo
 
     from swath_fe.analysis import _sections, model_2d
     from swath_fe.hydro.strips import solve_stations
-    from swath_fe.loads import cut_loads
+    from swath_fe.cut_loads import cut_loads
     from swath_fe.roll_damping import damp_strip
 
     LOG.info("re-solving %d stations at %d frequencies off the analysis grid", len(analysis.stations), w.size)

@@ -45,7 +45,7 @@ from typing import Any
 import h5py
 import numpy as np
 
-from swath_fe._io import atomic_path
+from swath_fe.files import atomic_path
 from swath_fe.exporters import Exporter
 from swath_fe.loadcases.container import (
     PHASE_REFERENCE,

@@ -40,13 +40,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .conventions import COMPONENTS, SOURCES, STANDARD_CUTS
 from .motions import Motions, hydrostatic_elements, mode_shapes_2d
 
 LOG = logging.getLogger(__name__)
 
-SOURCES = ("incident", "diffracted", "sway", "heave", "roll")
-COMPONENTS = ("V2", "V3", "M")
-STANDARD_CUTS = ("crossdeck_midpoint", "crossdeck_strut_junction", "strut_waterline")
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ import h5py
 import meshio
 import numpy as np
 
-from swath_fe._io import atomic_path
+from swath_fe.files import atomic_path
 from swath_fe.exporters import Exporter
 from swath_fe.loadcases.container import LoadCase, LoadCaseSet
 

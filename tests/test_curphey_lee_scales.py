@@ -1,4 +1,4 @@
-"""Fast unit tests of swath_fe.report_scales (no hydrodynamic analysis is run)."""
+"""Fast unit tests of swath_fe.curphey_lee_scales (no hydrodynamic analysis is run)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from swath_fe import report_scales as rs
+from swath_fe import curphey_lee_scales as rs
 
 LT = 1016.047  # kg per long ton
 FT = 0.3048

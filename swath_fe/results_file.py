@@ -17,7 +17,7 @@ time convention, the phase reference and units as attributes)::
     /resonances             omega, q_factor, wavelength (m,), pole (m,) complex, symmetry (m,) str,
                             omega_extrapolated, omega_error (m,) (zero panel size, Richardson)
     /motion_resonances      omega, q_factor (k,), pole (k,) complex, mode, model (k,) str
-    (schema: schemas/results.schema.json, over swath_fe_plugins.hdf5_.describe_hdf5)
+    (schema: schemas/results.schema.json, over swath_fe_plugins.hdf5_loadcases.describe_hdf5)
     /statistics/<sea state> significant_amplitude, tz, mpm (n_cut, 3); attrs cuts, components
 
 Written atomically (temporary file, then rename).
@@ -32,11 +32,9 @@ import h5py
 import numpy as np
 
 from . import __version__
-from ._io import atomic_path
-from .loads import COMPONENTS, SOURCES
+from .files import atomic_path
+from .conventions import COMPONENTS, PHASE_REFERENCE_PER_UNIT_AMPLITUDE, SOURCES, TIME_CONVENTION
 
-CONVENTION = "x(t) = Re[X exp(-i omega t)]"
-PHASE_REFERENCE = "wave crest at y = 0 (incident wave eta = A cos(K y - omega t)), per unit wave amplitude A = 1 m"
 
 
 def write_results_hdf5(analysis, path, *, statistics=None, source: str = "") -> Path:
@@ -57,7 +55,7 @@ def write_results_hdf5(analysis, path, *, statistics=None, source: str = "") -> 
     """
     path = Path(path)
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
-        f.attrs.update(software=f"swath-fe {__version__}", convention=CONVENTION, phase_reference=PHASE_REFERENCE,
+        f.attrs.update(software=f"swath-fe {__version__}", convention=TIME_CONVENTION, phase_reference=PHASE_REFERENCE_PER_UNIT_AMPLITUDE,
                        units="SI: N, N m, m, rad, s", source=str(source))
         fr = f.create_group("frequencies")
         fr["omega"] = analysis.omega

@@ -1,0 +1,38 @@
+"""Checks of numeric inputs that raise one clear ValueError naming the input and its value.
+
+Ground floor of the package: imports nothing of swath_fe; every stage may import it,
+the hydro package included.  The checks turn what would be a NaN or a traceback from
+deep inside numpy into a message a user can act on.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def positive(name: str, value) -> float:
+    """``value`` as a float that is finite and > 0, else ValueError naming ``name``."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+    return v
+
+
+def frequencies(omega) -> np.ndarray:
+    """(n,) float: ``omega`` (rad/s, scalar or 1-D) checked non-empty, finite and > 0."""
+    try:
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"omega must be a real number or array of them in rad/s, got {omega!r}") from None
+    if w.ndim != 1 or w.size == 0:
+        raise ValueError(f"omega must be a non-empty 1-D array in rad/s, got shape {w.shape}")
+    bad = ~np.isfinite(w) | (w <= 0)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise ValueError(f"omega must be finite and > 0 rad/s; omega[{i}] = {float(w[i])!r}")
+    return w
