@@ -821,6 +821,7 @@ def load_example(config_path, **overrides):
         radius_of_gyration_pitch=m.get("radius_of_gyration_pitch"),
         radius_of_gyration_yaw=m.get("radius_of_gyration_yaw"),
         strut_fraction=m.get("strut_fraction"), deck_fraction=m.get("deck_fraction"),
+        **({"strut_deck_mass_ratio": m["strut_deck_mass_ratio"]} if "strut_deck_mass_ratio" in m else {}),
         allow_mass_mismatch=m.get("allow_mass_mismatch", False),
     )
     kw = dict(neutral_axis_height=cfg["crossdeck"]["neutral_axis_height"], n_stations=cfg.get("stations", {}).get("n", 40),

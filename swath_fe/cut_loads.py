@@ -95,7 +95,7 @@ class _SectionCut:
     point, for both P and its complement Q.
     """
 
-    def __init__(self, sol, sm, cut: Cut, rho: float, g: float):
+    def __init__(self, sol, sm, cut: Cut, rho: float, g: float, gravity: bool = True):
         pan = sol.panels
         port = pan.positive_side
         y_inner = self._inner_face(pan)
@@ -164,8 +164,9 @@ class _SectionCut:
         gen_g = _gen_about(np.stack([y, z], axis=-1), fg, c)
         self.GP = np.zeros((3, 3))
         self.GQ = np.zeros((3, 3))
-        self.GP[2] = (gen_g * inP[:, None]).sum(axis=0)
-        self.GQ[2] = (gen_g * ~inP[:, None]).sum(axis=0)
+        if gravity:
+            self.GP[2] = (gen_g * inP[:, None]).sum(axis=0)
+            self.GQ[2] = (gen_g * ~inP[:, None]).sum(axis=0)
 
     @staticmethod
     def _inner_face(pan):
@@ -289,7 +290,7 @@ class CutLoads:
         return {s: self.integrated[i, :, j, k] for j, s in enumerate(SOURCES)}
 
 
-def _unit_loads(sol, sm, cut):
+def _unit_loads(sol, sm, cut, gravity=True):
     """Unit loads (P side, Q side) of one section at one cut, each
     (n_omega, 5, 3) complex.  For a Richardson-extrapolated solution they are
     extrapolated from the two levels' own panels and pressures, like every
@@ -298,14 +299,15 @@ def _unit_loads(sol, sm, cut):
     if sol.levels:
         from .hydro.richardson import combine
 
-        (pc, qc), (pf, qf) = (_unit_loads(lv, sm, cut) for lv in sol.levels)
+        (pc, qc), (pf, qf) = (_unit_loads(lv, sm, cut, gravity) for lv in sol.levels)
         w = sol.richardson_weight
         return combine(pf, pc, w)[0], combine(qf, qc, w)[0]
-    sc = _SectionCut(sol, sm, cut, sol.rho, sol.g)
+    sc = _SectionCut(sol, sm, cut, sol.rho, sol.g, gravity)
     return sc.unit_loads(sol, "P"), sc.unit_loads(sol, "Q")
 
 
-def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None, length=None) -> CutLoads:
+def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None, length=None,
+              body_axes_gravity: bool = True) -> CutLoads:
     """Loads at cuts for every station.
 
     Parameters
@@ -322,6 +324,13 @@ def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None
     cuts : sequence of Cut, default :meth:`Cut.standard`
     length : float, m
         For the 2D model: the equivalent length that scales to ship loads.
+    body_axes_gravity : bool
+        True (theory.md section 4): the masses' weight in body axes, -g xi4
+        in y, enters the cuts.  False drops it, for comparison only: that is
+        the report's Tables 1-3, whose terms along the cross deck and the
+        strut carry the masses' inertia (omega^2 m ...) but not the heel of
+        their weight, m g xi4 (the averaged loads then miss it between the
+        midpoint and the cut, and P and Q no longer balance).
 
     Returns
     -------
@@ -350,7 +359,7 @@ def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None
         eta = motions.local_2d(xs[s])  # (n_omega, 3)
         amp = np.concatenate([np.ones((nw, 2), dtype=complex), eta], axis=1)  # (n_omega, 5)
         for ci, cut in enumerate(cuts):
-            unit_p, unit_q = _unit_loads(sol, sm, cut)
+            unit_p, unit_q = _unit_loads(sol, sm, cut, body_axes_gravity)
             uP = unit_p * amp[:, :, None]
             uQ = -unit_q * amp[:, :, None]
             per[ci, s] = 0.5 * (uP + uQ)

@@ -1,23 +1,41 @@
 """Mass model: the ship's mass, CG and inertia, and its split over each section.
 
-The report (Curphey & Lee 1977) lumps each section's mass into three parts:
+The report (Curphey & Lee 1977, "Formulation of off-centerline loads") lumps
+each section's mass into three parts:
 
-* the main hull of each demihull, a point mass at the main hull's centre;
-* the strut of each demihull, uniform per unit height, from the top of the
-  main hull up to the cross-deck neutral axis;
-* the cross deck, uniform per unit span, along the neutral axis between the
-  strut centrelines.
+* the main hull of each demihull, a point mass on the main hull's centreline;
+* the strut of each demihull, uniform per unit height (m_s), from the top of
+  the main hull up to the cross-deck neutral axis;
+* the cross deck, uniform per unit span (m_d), along the neutral axis between
+  the strut centrelines.
 
 Here the mass per unit length follows the sectional displaced area (the
 report's 2D model uses the displaced mass of the section), scaled to the
 total mass.  At surface-piercing stations the fractions f_strut and f_deck
 of the section's mass go to the struts and the deck (the rest to the main
 hulls); fully submerged stations (beyond the strut ends) carry main-hull mass
-only.  The two fractions are found so that the ship's centre of gravity is at
-the configured z_G and, when a roll radius of gyration is given, its roll
-inertia matches; without it f_strut defaults to 0.2 and only z_G is matched.
-Catamaran demihulls (no strut) take f_strut = 0 and carry their lump at the
-demihull centroid.
+only.
+
+The report gives the masses and z_G (Table 4) but no split, so one closure
+is needed beyond z_G.  How the split is set, first match first:
+
+1. ``strut_fraction`` and ``deck_fraction`` both given: used as they are;
+2. ``radius_of_gyration_roll`` given: both fractions solved so that the CG
+   is at z_G and the roll inertia matches;
+3. one fraction given: the other solved from z_G;
+4. default: the strut's mass per unit height is ``strut_deck_mass_ratio``
+   (default 1, :data:`DEFAULT_STRUT_DECK_MASS_RATIO`) times the deck's mass
+   per unit span at every station (m_s = m_d: one uniform line mass along
+   the whole cross structure, the report's two uniform members with nothing
+   said to tell them apart), and the amount is solved from z_G.
+
+Catamaran demihulls pierce the surface without a strut (their breadth below
+the waterline stays within 1.3 times the waterline breadth): they carry
+their main-hull lump at the demihull centroid and deck mass over the span
+between the waterline centres, no strut mass, and z_G sets the deck
+fraction (a roll radius of gyration then cannot be matched as well).
+
+Imports numpy only (no other swath_fe module).
 """
 
 from __future__ import annotations
@@ -30,7 +48,10 @@ import numpy as np
 
 LOG = logging.getLogger(__name__)
 
-DEFAULT_STRUT_FRACTION = 0.2
+#: Default ratio of the strut's mass per unit height to the cross deck's mass
+#: per unit span (kg/m per m over kg/m per m): one uniform structural line
+#: mass along strut and deck (see the module docstring and README "[mass]").
+DEFAULT_STRUT_DECK_MASS_RATIO = 1.0
 MASS_TOLERANCE = 0.02  # relative mismatch of mass and displacement allowed
 _GL2 = np.array([-1.0, 1.0]) / math.sqrt(3.0)  # 2-point Gauss: exact for quadratics
 
@@ -52,6 +73,10 @@ class MassConfig:
         to the strip mass distribution's own values.
     strut_fraction, deck_fraction : float or None
         Override the split (fractions of the mass at surface-piercing stations).
+    strut_deck_mass_ratio : float
+        The default split's closure (used when neither fraction nor the roll
+        radius of gyration is given): the strut's mass per unit height over
+        the deck's mass per unit span, m_s / m_d (default 1).
     allow_mass_mismatch : bool
         Accept a total mass that differs from the displacement by more than
         ``MASS_TOLERANCE`` (the hull is then not in equilibrium).
@@ -66,10 +91,11 @@ class MassConfig:
     strut_fraction: float | None = None
     deck_fraction: float | None = None
     allow_mass_mismatch: bool = False
+    strut_deck_mass_ratio: float = DEFAULT_STRUT_DECK_MASS_RATIO
 
     def __post_init__(self):
         for name in ("z_g", "total_mass", "x_g", "radius_of_gyration_roll", "radius_of_gyration_pitch",
-                     "radius_of_gyration_yaw", "strut_fraction", "deck_fraction"):
+                     "radius_of_gyration_yaw", "strut_fraction", "deck_fraction", "strut_deck_mass_ratio"):
             v = getattr(self, name)
             if v is None:
                 continue
@@ -85,6 +111,8 @@ class MassConfig:
                 raise ValueError(f"mass.{name} must be > 0 m, got {v!r}")
             if name.endswith("fraction") and not (0.0 <= f <= 1.0):
                 raise ValueError(f"mass.{name} must be in [0, 1], got {v!r}")
+            if name == "strut_deck_mass_ratio" and f < 0:
+                raise ValueError(f"mass.{name} must be >= 0, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -186,13 +214,31 @@ class SectionMass:
 
 @dataclass(frozen=True)
 class SectionLayout:
-    """Where the mass lumps of one section go (from its contour)."""
+    """Where the mass lumps of one section go (from its contour).
+
+    Attributes
+    ----------
+    area : float, m^2
+    hull_centre : (2,) float, m (port main-hull lump)
+    strut_y, strut_bottom : float or None, m
+        Strut centreline and bottom; None without a strut.
+    twin : bool
+    waterline_y : float or None, m
+        Centre of the port demihull's waterline; None when the section does
+        not pierce the surface.  A catamaran station has it without a strut.
+    """
 
     area: float
     hull_centre: tuple
     strut_y: float | None
     strut_bottom: float | None
     twin: bool
+    waterline_y: float | None = None
+
+    @property
+    def pierces(self) -> bool:
+        """The demihull pierces the calm waterline (strut or catamaran hull)."""
+        return self.waterline_y is not None
 
 
 def section_layout(contours, area: float, twin: bool) -> SectionLayout:
@@ -214,15 +260,19 @@ def section_layout(contours, area: float, twin: bool) -> SectionLayout:
     c = pierce[0]
     y0, y1 = sorted((c[0, 0], c[-1, 0]))
     bwl = y1 - y0
+    if bwl <= 0:
+        return SectionLayout(area, (cy, cz), None, None, twin)
+    y_wl = 0.5 * (y0 + y1)
     levels = np.linspace(0.0, z.min(), 200)[1:]
     widths = np.array([_breadth_at(contours, lv) for lv in levels])
-    if widths.max() <= 1.3 * bwl or bwl <= 0:
-        return SectionLayout(area, (cy, cz), None, None, twin)
+    if widths.max() <= 1.3 * bwl:
+        # a catamaran demihull: pierces the surface directly, no strut
+        return SectionLayout(area, (cy, cz), None, None, twin, waterline_y=y_wl)
     k = np.argmax(widths > 1.3 * bwl)
     zb = float(levels[max(k - 1, 0)])
     below = [np.asarray(cc) for cc in contours]
     hy, hz = _centroid_below(below, zb)
-    return SectionLayout(area, (hy, hz), 0.5 * (y0 + y1), zb, twin)
+    return SectionLayout(area, (hy, hz), y_wl, zb, twin, waterline_y=y_wl)
 
 
 def _breadth_at(contours, zl):
@@ -282,6 +332,9 @@ class ShipMass:
     total_mass : float, kg
     x_g, z_g : float, m
     strut_fraction, deck_fraction : float
+        The struts' and the deck's mass over the mass of the surface-piercing
+        stations (as built; with the default closure the strut share differs
+        from station to station).
     inertia_cg : (3,) float, kg m^2
         Ixx, Iyy, Izz about the CG (Ixx from the distribution; Iyy, Izz from
         the configured radii of gyration or the distribution).
@@ -385,22 +438,39 @@ def build_ship_mass(
         raise ValueError(f"{source}: the stations have no displaced area")
     # Mass per unit length follows the displaced area, scaled to M.
     mpl = areas * (M / strip_mass.sum())
-    pierce = np.array([lay.strut_y is not None for lay in layouts])
+    pierce = np.array([lay.pierces or lay.strut_y is not None for lay in layouts])
+    has_strut = np.array([lay.strut_y is not None for lay in layouts])
     notes = []
+    ratio = float(cfg.strut_deck_mass_ratio)
 
-    def build(fs, fd):
+    def strut_share(lay, fs, fd, use_ratio):
+        """(strut fraction of this station, strut height L_s, deck half span)."""
+        span = (lay.waterline_y if lay.waterline_y is not None else (lay.strut_y or 0.0)) if lay.twin else 0.0
+        if lay.strut_y is None:
+            return 0.0, 0.0, span
+        Ls = h - lay.strut_bottom
+        if not use_ratio:
+            return fs, Ls, span
+        k = 2.0 if lay.twin else 1.0
+        # m_s = ratio m_d: k Ls m_s = fs_i m and 2 span m_d = fd m
+        return (ratio * fd * k * Ls / (2.0 * span) if span > 0 else 0.0), Ls, span
+
+    def build(fs, fd, use_ratio=False):
         secs = []
         for lay, m in zip(layouts, mpl):
             k = 2.0 if lay.twin else 1.0
-            if lay.strut_y is not None:
-                Ls = h - lay.strut_bottom
-                hull = (1 - fs - fd) * m / k
-                strut = fs * m / (k * Ls) if Ls > 0 else 0.0
-                span = lay.strut_y if lay.twin else 0.0
+            if lay.pierces or lay.strut_y is not None:
+                fs_i, Ls, span = strut_share(lay, fs, fd, use_ratio)
+                strut = fs_i * m / (k * Ls) if Ls > 0 else 0.0
+                hull = (1 - fd - (fs_i if Ls > 0 else 0.0)) * m / k
                 deck = fd * m / (2 * span) if span > 0 else 0.0
                 if span <= 0:
                     hull += fd * m / k
-                secs.append(SectionMass(hull, lay.hull_centre, strut, lay.strut_y, lay.strut_bottom, h, deck, span, h, lay.twin))
+                if lay.strut_y is not None:
+                    secs.append(SectionMass(hull, lay.hull_centre, strut, lay.strut_y, lay.strut_bottom, h, deck, span,
+                                            h, lay.twin))
+                else:  # catamaran: no strut, the lump at the demihull centroid
+                    secs.append(SectionMass(hull, lay.hull_centre, 0.0, 0.0, 0.0, 0.0, deck, span, h, lay.twin))
             else:
                 secs.append(SectionMass(m / k, lay.hull_centre, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, h, lay.twin))
         return secs
@@ -414,39 +484,66 @@ def build_ship_mass(
             Io += io * d
         return Mt, Mz / Mt, Io
 
-    if cfg.strut_fraction is not None and cfg.deck_fraction is not None:
+    if not pierce.any():
+        raise ValueError(f"{source}: no surface-piercing station: the mass cannot be split into hull, strut and deck")
+    use_ratio = False
+    target_z = float(cfg.z_g)
+    fs_given, fd_given = cfg.strut_fraction is not None, cfg.deck_fraction is not None
+    if fs_given and fd_given:
         fs, fd = float(cfg.strut_fraction), float(cfg.deck_fraction)
-    else:
-        # Totals are linear in (fs, fd): sample three splits and solve.
-        base = totals(build(0.0, 0.0))
-        ds = totals(build(0.1, 0.0))
-        dd = totals(build(0.0, 0.1))
-        zz = np.array([base[1], ds[1], dd[1]])
-        ii = np.array([base[2], ds[2], dd[2]])
-        gz = np.array([(zz[1] - zz[0]) / 0.1, (zz[2] - zz[0]) / 0.1])
-        gi = np.array([(ii[1] - ii[0]) / 0.1, (ii[2] - ii[0]) / 0.1])
-        target_z = float(cfg.z_g)
-        if not pierce.any():
-            raise ValueError(f"{source}: no surface-piercing station: the mass cannot be split into hull, strut and deck")
-        if cfg.radius_of_gyration_roll is not None and cfg.strut_fraction is None and cfg.deck_fraction is None:
-            target_i = M * float(cfg.radius_of_gyration_roll) ** 2 + M * target_z**2
-            A = np.array([gz, gi])
-            fs, fd = np.linalg.solve(A, np.array([target_z - zz[0], target_i - ii[0]]))
-        else:
-            fs = float(cfg.strut_fraction) if cfg.strut_fraction is not None else DEFAULT_STRUT_FRACTION
-            if cfg.deck_fraction is not None:
-                fd = float(cfg.deck_fraction)
-            else:
-                fd = (target_z - zz[0] - gz[0] * fs) / gz[1]
-        if not (0 <= fs <= 1 and 0 <= fd <= 1 and fs + fd <= 1):
+        how = "mass.strut_fraction and mass.deck_fraction given"
+    elif cfg.radius_of_gyration_roll is not None and not fs_given and not fd_given:
+        if not has_strut.any():
             raise ValueError(
-                f"{source}: mass.z_g = {cfg.z_g!r} m"
-                + (f" and mass.radius_of_gyration_roll = {cfg.radius_of_gyration_roll!r} m" if cfg.radius_of_gyration_roll is not None else "")
-                + f" need a strut fraction {fs:.3f} and a deck fraction {fd:.3f} of the mass, outside [0, 1]; "
-                "check them, or give mass.strut_fraction and mass.deck_fraction"
+                f"{source}: mass.radius_of_gyration_roll = {cfg.radius_of_gyration_roll!r} m cannot be matched: the "
+                "demihulls have no strut (a catamaran), so z_g alone sets the deck fraction; omit it"
             )
-    secs = build(fs, fd)
+        # Totals are linear in (fs, fd): sample three splits and solve.
+        base, ds, dd = totals(build(0.0, 0.0)), totals(build(0.1, 0.0)), totals(build(0.0, 0.1))
+        gz = np.array([ds[1] - base[1], dd[1] - base[1]]) / 0.1
+        gi = np.array([ds[2] - base[2], dd[2] - base[2]]) / 0.1
+        target_i = M * float(cfg.radius_of_gyration_roll) ** 2 + M * target_z**2
+        fs, fd = np.linalg.solve(np.array([gz, gi]), np.array([target_z - base[1], target_i - base[2]]))
+        how = "solved from mass.z_g and mass.radius_of_gyration_roll"
+    elif fd_given:
+        fd = float(cfg.deck_fraction)
+        z0, z1 = totals(build(0.0, fd))[1], totals(build(0.1, fd))[1]
+        if not has_strut.any() or z1 == z0:
+            fs = 0.0
+        else:
+            fs = (target_z - z0) / ((z1 - z0) / 0.1)
+        how = "mass.deck_fraction given, the strut fraction solved from mass.z_g"
+    else:
+        use_ratio = not fs_given
+        fs = float(cfg.strut_fraction) if fs_given else 0.0
+        z0, z1 = totals(build(fs, 0.0, use_ratio))[1], totals(build(fs, 0.1, use_ratio))[1]
+        fd = (target_z - z0) / ((z1 - z0) / 0.1)
+        if not has_strut.any():
+            how = "no strut (catamaran demihulls): the deck fraction solved from mass.z_g"
+        elif fs_given:
+            how = "mass.strut_fraction given, the deck fraction solved from mass.z_g"
+        else:
+            how = (f"strut mass per unit height = {ratio:g} x deck mass per unit span (mass.strut_deck_mass_ratio), "
+                   "amount solved from mass.z_g")
+    fs_all = [strut_share(lay, fs, fd, use_ratio)[0] for lay, p in zip(layouts, pierce) if p]
+    if not (0 <= fd <= 1 and all(0 <= f <= 1 and f + fd <= 1 + 1e-12 for f in fs_all) and (use_ratio or 0 <= fs <= 1)):
+        fs_show = max(fs_all) if use_ratio else fs
+        raise ValueError(
+            f"{source}: mass.z_g = {cfg.z_g!r} m"
+            + (f" and mass.radius_of_gyration_roll = {cfg.radius_of_gyration_roll!r} m" if cfg.radius_of_gyration_roll is not None else "")
+            + f" need a strut fraction {fs_show:.3f} and a deck fraction {fd:.3f} of the mass, outside [0, 1]; "
+            "check them, or give mass.strut_fraction and mass.deck_fraction"
+        )
+    secs = build(fs, fd, use_ratio)
     Mt, zg, Io = totals(secs)
+    # the fractions as carried: strut and deck mass over the mass of the
+    # surface-piercing stations
+    m_pierce = float(np.sum((mpl * dx)[pierce]))
+    m_strut = sum(2.0 * s.strut * (s.strut_top - s.strut_bottom) * d if s.twin else
+                  s.strut * (s.strut_top - s.strut_bottom) * d for s, d in zip(secs, dx))
+    m_deck = sum(s.deck * 2 * s.deck_half_span * d for s, d in zip(secs, dx))
+    fs, fd = m_strut / m_pierce, m_deck / m_pierce
+    notes.append(f"mass split: strut {fs:.3f}, deck {fd:.3f} of the surface-piercing stations' mass ({how})")
     xg = float(cfg.x_g) if cfg.x_g is not None else float(x_b)
     # The distribution's own x-moment sits at the stations' mass centre; the
     # configured x_g shifts nothing in the transverse balance of the cuts.
