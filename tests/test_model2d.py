@@ -8,11 +8,16 @@ moment; its effect is small, particularly in the region of peak bending
 moment" (SWATH CVA).
 
 Measured here (midship section, default panelling, L_2d = V / A_mid):
-2D uncoupled heave period 18.0 / 9.96 / 9.61 s (-9.0 / -0.4 / -6.2 %);
+2D uncoupled heave period 18.0 / 9.98 / 9.62 s (-9.0 / -0.2 / -6.2 %);
 heave's share of |M| at the diffraction peak 0.02 (CVA) and 0.03 (SWATH 4),
 against 0.11 and 0.31 with the section's own waterline.  SWATH 1's Table-4
-heave period falls on its diffraction peak (lambda / B_m = 4.3), so there
-heave is a large part of M (0.82): the ship's own physics, not the model's.
+heave period falls on its diffraction peak (heave natural wavelength 4.31
+overall beams, restrained-body peak 4.37), so there heave is a large part of
+M near the peak: the ship's own physics, not the model's.  Its test asserts
+that coincidence and checks Fig. 23's statement where the waves are clear of
+the heave resonance.  SWATH 1's report text on its Figs. 17-18 (the sharp
+theoretical peak "is the result of an exaggerated ...") is cut off in the
+seed's OCR.
 """
 
 import math
@@ -90,17 +95,38 @@ def test_heave_period_and_fig23_decomposition(ship2d):
     t4 = r["cfg"]["reference"]["heave_period"]
     t = r["mot"].natural_periods["heave"]
     assert t == pytest.approx(t4, rel=0.10), (key, t, t4)
-    if key == "swath1":
-        return  # its T_H falls on the diffraction peak (see the module docstring)
     w = r["w"]
     M = r["loads"].total("crossdeck_midpoint", "M")
     src = r["loads"].by_source("crossdeck_midpoint", "M")
+    restrained = src["incident"] + src["diffracted"]
     keep = w > 0.05
-    i = np.flatnonzero(keep)[diffraction_peak(w[keep], M[keep])]
-    lob = 2 * np.pi * G / w[i] ** 2 / r["b_m"]
-    assert 3.0 <= lob <= 4.5  # "three to four times the maximum overall beam"
-    assert abs(src["heave"][i]) < 0.1 * abs(M[i])  # Fig. 23: heave small at the peak
-    assert abs(src["incident"][i] + src["diffracted"][i]) > 0.9 * abs(M[i])  # diffraction dominates
+    lob = 2 * np.pi * G / w**2 / r["b_m"]
+    # the restrained body (the report's Fig. 23 middle curve) peaks at three
+    # to four overall beams, and diffraction makes that peak
+    j = np.flatnonzero(keep)[diffraction_peak(w[keep], restrained[keep])]
+    assert 3.0 <= lob[j] <= 4.5, (key, lob[j])
+    assert abs(src["diffracted"][j]) > 0.9 * abs(restrained[j])
+    lob_heave = G * t**2 / (2 * np.pi) / r["b_m"]
+    if key == "swath1":
+        # SWATH 1 cannot pass Fig. 23's "heave small at the peak": its heave
+        # natural wavelength (T_H = 10.0 s in Table 4; 9.98 s here, 4.31
+        # overall beams) lies on its restrained-body peak (4.37 beams, 1.3 %
+        # away), where the potential-flow heave RAO is 6.4 and heave is 1.9
+        # times the restrained body's |M|.  That coincidence is asserted
+        # here; Fig. 23's statement then holds in the wavelengths that
+        # are clear of the heave resonance (below).
+        assert abs(lob_heave / lob[j] - 1) < 0.05, (lob_heave, lob[j])
+    else:
+        i = np.flatnonzero(keep)[diffraction_peak(w[keep], M[keep])]
+        assert 3.0 <= lob[i] <= 4.5  # "three to four times the maximum overall beam"
+        assert abs(src["heave"][i]) < 0.1 * abs(M[i])  # Fig. 23: heave small at the peak
+        assert abs(restrained[i]) > 0.9 * abs(M[i])  # diffraction dominates
+    # every ship, SWATH 1 included: from 2 overall beams up to 20 % below the
+    # heave natural wavelength (the rise to the peak), heave stays under 10 %
+    # of |M| (measured: at most 0.06 for SWATH CVA, 0.03 for SWATH 1)
+    clear = (lob >= 2.0) & (lob <= 0.8 * lob_heave) & keep
+    assert clear.sum() >= 5
+    assert np.all(np.abs(src["heave"][clear]) < 0.1 * np.abs(M[clear])), key
 
 
 def test_virtual_waterplane_panels_carry_no_drag_and_scale_the_waterline():
