@@ -16,6 +16,10 @@ and the long-period roll resonance are inside the grid.  Then:
 * ``<ship>_motions.png``: heave / A, roll / (K A), sway / A (Figs. 8-9, 14-16);
 * ``<ship>_M_three_locations.png``: M at the midpoint, the deck/strut
   junction and the strut at the waterline (Fig. 13 is SWATH 4's);
+* ``<ship>_M_along_structure.png``: M along the cross deck and down the
+  strut at the diffraction peak and at the roll peak, the latter also
+  without the heel of the masses' weight (the report's Tables 1-3 form);
+  the summary prints Fig. 13's side-by-side table;
 * ``<ship>_M_decomposition.png``: Froude-Krylov, restrained body
   (incident + diffracted) and total (Fig. 23 is SWATH CVA's);
 * ``significant_amplitudes_pm.png``: significant amplitudes of M, V2, V3
@@ -110,6 +114,21 @@ class ShipResult:
         attr = "loads" if model == "strip" else "loads_2d"
         keys = getattr(self.a, attr).by_source(cut, comp).keys()
         return {k: self._cat(lambda p, k=k: getattr(p, attr).by_source(cut, comp)[k]) for k in keys}
+
+    def loads_with(self, cuts, *, body_axes_gravity=True):
+        """Strip-model CutLoads at extra ``cuts`` over the concatenated grid
+        (``body_axes_gravity=False``: the report's Tables 1-3, without the
+        heel of the masses' weight; see :func:`swath_fe.cut_loads.cut_loads`)."""
+        from swath_fe.cut_loads import cut_loads
+
+        parts = []
+        for p in self._parts:
+            parts.append(cut_loads(p.strips.solutions, p.mass.sections, p.motions, x=np.asarray(p.strips.x),
+                                   dx=np.asarray(p.strips.dx), cuts=cuts, body_axes_gravity=body_axes_gravity))
+        return parts
+
+    def total_of(self, parts, cut, comp):
+        return np.concatenate([ld.total(cut, comp) for ld in parts])[self._order]
 
     def motion(self, mode, model="strip"):
         attr = "motions" if model == "strip" else "motions_2d"
@@ -657,12 +676,147 @@ def comparison(ships):
                 lines.append(f"  {fig} tick pair, {comp}: left {left:g} -> right report {right:.3f}, computed {got:.3f}"
                              f" ({100 * (got / right - 1):+.1f} %)")
         j = fig13_ratio(sh)
-        lines.append(f"  Fig. 13 roll peak of M, strut at the waterline / junction: {j['ratio']:.2f}"
-                     f" (junction {j['junction']:.3f}, strut wl {j['strut_waterline']:.3f} Delta A; report: 'remains unchanged')")
-        d.update(roll_peaks=rp, fig13=j)
+        f13_lines, f13 = fig13_text(sh)
+        lines.extend(f13_lines)
+        d.update(roll_peaks=rp, fig13=j, fig13_locations=f13)
         data[sh.key] = d
         lines.append("")
     return "\n".join(lines) + "\n", data
+
+
+#: What the report says about its Fig. 13 (SWATH 4, M at three locations),
+#: from the text on pp. 49-50 of the seed OCR (shared/seed): the diffraction
+#: peak "is evident at lambda/B = 4"; "the roll resonance occurring at
+#: lambda/B = 17 has no effect on the moment at midpoint"; at the junction "a
+#: secondary peak due to roll motion occurs ... with the primary peak almost
+#: unaffected"; "On the strut, the moment is reduced; however, the secondary
+#: peak remains unchanged".  The figure's OCR keeps only its abscissa ticks
+#: (4, 8, ..., 24 overall beams), no ordinate values.
+REPORT_FIG13 = {
+    "crossdeck_midpoint": (4.0, 17.0, "primary peak at ~4; no roll peak"),
+    "crossdeck_strut_junction": (4.0, 17.0, "roll peak appears; primary ~unaffected"),
+    "strut_waterline": (4.0, 17.0, "moment reduced; roll peak 'unchanged'"),
+}
+
+
+def _roll_window(ship):
+    tn = ship.a.motions.natural_periods.get("roll", float("nan"))
+    w = ship.omega
+    if not math.isfinite(tn):
+        return np.ones(w.size, bool)
+    return np.abs(w - 2 * np.pi / tn) < 0.25 * 2 * np.pi / tn
+
+
+def report_form_loads(ship):
+    """The standard cuts' loads without the heel of the masses' weight (the
+    report's Tables 1-3 form), cached on the ship."""
+    if not hasattr(ship, "_report_form"):
+        ship._report_form = ship.loads_with(ship.a.settings.cuts, body_axes_gravity=False)
+    return ship._report_form
+
+
+def fig13_table(ship):
+    """Per standard cut: the diffraction (primary) peak of M and the roll
+    (secondary) peak, in Delta A, strip model; the roll peak also in the
+    report's inertia-only form."""
+    from swath_fe.curphey_lee_scales import diffraction_peak
+
+    s = ship.scales.left("M")
+    near = _roll_window(ship)
+    keep = ship.lob <= X_MAX_LOADS
+    idx = np.flatnonzero(keep)
+    rep = report_form_loads(ship)
+    out = {}
+    for cut in CUT_LABELS:
+        m = ship.load(cut, "M")
+        i = idx[diffraction_peak(ship.omega[keep], m[keep], ship.a.resonances, N_WIDTHS, rel_band=0.03)]
+        a = np.abs(m)
+        r = np.flatnonzero(near)[int(np.argmax(a[near]))]
+        mr = np.abs(ship.total_of(rep, cut, "M"))
+        rr = np.flatnonzero(near)[int(np.argmax(mr[near]))]
+        out[cut] = {"primary_lambda_over_bm": float(ship.lob[i]), "primary": float(a[i] / s),
+                    "roll_lambda_over_bm": float(ship.lob[r]), "roll": float(a[r] / s),
+                    "roll_report_form": float(mr[rr] / s)}
+    j = out["crossdeck_strut_junction"]
+    for cut in CUT_LABELS:
+        out[cut]["roll_over_junction"] = out[cut]["roll"] / j["roll"]
+        out[cut]["roll_over_junction_report_form"] = out[cut]["roll_report_form"] / j["roll_report_form"]
+    return out
+
+
+def fig13_text(ship):
+    t = fig13_table(ship)
+    lines = [f"  Fig. 13 (the report's is SWATH 4's): M / (Delta A) at three locations, strip 3D; 'report form' = "
+             "without the heel of the weight (m g xi4) of the deck and strut between the midpoint and the cut, "
+             "which the report's Tables 1-3 leave out",
+             "    location                     primary peak        near roll resonance (max)  "
+             "report form: near roll, /junction   report (text; lambda/B_m)",
+             "                                 lambda/B_m  M/DA    lambda/B_m  M/DA  /junction"]
+    for cut, lab in CUT_LABELS.items():
+        d = t[cut]
+        lo, rl, says = REPORT_FIG13[cut]
+        lines.append(f"    {lab:28s} {d['primary_lambda_over_bm']:6.2f} {d['primary']:8.3f}   "
+                     f"{d['roll_lambda_over_bm']:6.1f} {d['roll']:8.3f}   {d['roll_over_junction']:8.2f}        "
+                     f"{d['roll_report_form']:8.3f} {d['roll_over_junction_report_form']:6.2f}            "
+                     f"~{lo:g} / ~{rl:g}: {says}")
+    lines.append("    (the report's Fig. 13 ordinate ticks are not legible in the OCR: only its positions and the "
+                 "text's ratios compare)")
+    return lines, t
+
+
+def fig_along_structure(ship, out):
+    """|M| along the cross deck (midpoint -> junction) and down the strut
+    (deck -> strut bottom) at the diffraction peak and at the roll peak,
+    the latter also in the report's inertia-only form (Fig. 13's three
+    locations marked)."""
+    import matplotlib.pyplot as plt
+    from swath_fe.cut_loads import Cut
+
+    a = ship.a
+    cuts = a.settings.cuts
+    y_j = float(cuts[1].value) if cuts[1].kind == "deck" else float(ship.a.mass.sections[a.representative].strut_y)
+    h = float(a.settings.neutral_axis_height)
+    sm = a.mass.sections[a.representative]
+    z_bot = float(sm.strut_bottom) if sm.strut > 0 else -0.5 * h
+    b = float(sm.strut_y) if sm.strut > 0 else float(sm.hull_centre[0])
+    ys = np.linspace(0.0, y_j, 9)[1:-1]
+    zs = np.linspace(h, z_bot, 13)
+    # the deck line mass ends on the strut centreline b, where the strut cuts begin
+    extra = (cuts[0],) + Cut.along_deck(ys) + (cuts[1],) + Cut.along_deck([b]) + Cut.along_strut(zs)
+    s_coord = np.concatenate([[0.0], ys, [y_j, b], b + (h - zs)])
+    body = ship.loads_with(extra)
+    rep = ship.loads_with(extra, body_axes_gravity=False)
+    t = fig13_table(ship)
+    ip = int(np.argmin(np.abs(ship.lob - t["crossdeck_midpoint"]["primary_lambda_over_bm"])))
+    ir = int(np.argmin(np.abs(ship.lob - t["crossdeck_strut_junction"]["roll_lambda_over_bm"])))
+    sc = ship.scales.left("M")
+    prim = np.array([abs(ship.total_of(body, c.name, "M")[ip]) for c in extra]) / sc
+    roll = np.array([abs(ship.total_of(body, c.name, "M")[ir]) for c in extra]) / sc
+    roll_rep = np.array([abs(ship.total_of(rep, c.name, "M")[ir]) for c in extra]) / sc
+    fig, axs = plt.subplots(1, 2, figsize=(13, 5.5))
+    axs[0].plot(s_coord, prim, "-o", ms=3, color="tab:blue",
+                label=f"diffraction peak, lambda/B_m = {ship.lob[ip]:.2f}")
+    axs[1].plot(s_coord, roll, "-o", ms=3, color="tab:green",
+                label=f"roll peak, lambda/B_m = {ship.lob[ir]:.1f} (body axes: weight heel included)")
+    axs[1].plot(s_coord, roll_rep, "--s", ms=3, color="tab:olive",
+                label="roll peak, the report's form (inertia only, no weight heel)")
+    for ax in axs:
+        for x, lab in ((0.0, "midpoint"), (y_j, "junction"), (b, "strut centreline"), (b + h, "strut at waterline")):
+            ax.axvline(x, color="0.6", ls=":", lw=0.9)
+            ax.annotate(lab, xy=(x, 0.02), xycoords=("data", "axes fraction"), rotation=90, fontsize=7,
+                        ha="right", va="bottom", color="0.35")
+        ax.set_xlabel("path along the structure, m: cross deck y from the midpoint to the strut centreline b, "
+                      "then down the strut, b + (h - z)", fontsize=8)
+        ax.set_ylabel(LEFT_LABEL["M"])
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    axs[0].set_title("at the diffraction (primary) peak", fontsize=9)
+    axs[1].set_title("at the roll (secondary) peak", fontsize=9)
+    fig.suptitle(f"{ship.name}: transverse bending moment along the cross deck and the strut, strip 3D "
+                 "(cf. report Fig. 13: midpoint, junction, strut at the waterline)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, out / f"{ship.key}_M_along_structure.png")
 
 
 def fig13_ratio(ship):
@@ -714,6 +868,7 @@ def main(argv=None):
             written.append(fig_midpoint_component(ship, comp, out))
         written.append(fig_motions(ship, out))
         written.append(fig_three_locations(ship, out))
+        written.append(fig_along_structure(ship, out))
         written.append(fig_decomposition(ship, out))
     hs = np.arange(args.hs[0], args.hs[1] + 1e-9, args.hs[2])
     sig = fig_significant(ships, out, hs)
