@@ -333,10 +333,6 @@ def load_config(path, *, check_plugins: bool = True) -> Config:
     return Config(path=path, data=data, hull_file=hull_file, sha256=hashlib.sha256(raw).hexdigest())
 
 
-#: The file extensions :func:`swath_fe.loadcases.read_target_mesh` reads.
-TARGET_MESH_EXTENSIONS = (".inp", ".bdf", ".nas", ".dat", ".msh", ".vtu")
-
-
 def _check_load_cases(data: dict, path: Path) -> None:
     """The ``[load_cases]`` and ``[output]`` checks a schema cannot express:
     the design response names a cut and a component, the target mesh exists
@@ -367,9 +363,13 @@ def _check_load_cases(data: dict, path: Path) -> None:
         if not f.is_file():
             raise ValueError(f"{path}: load_cases.target_mesh = {tm!r}: no such file {str(f)!r} "
                              "(the path is relative to the config file's directory)")
-        if f.suffix.lower() not in TARGET_MESH_EXTENSIONS:
+        # the extensions of the installed readers (entry points swath_fe.readers)
+        from swath_fe.loadcases.readers import list_readers
+
+        readable = tuple(list_readers())
+        if f.suffix.lower() not in readable:
             raise ValueError(f"{path}: load_cases.target_mesh = {tm!r}: unknown mesh format {f.suffix!r}; "
-                             f"supported: {', '.join(TARGET_MESH_EXTENSIONS)}")
+                             f"supported: {', '.join(readable)}")
         if f.stat().st_size == 0:
             raise ValueError(f"{path}: load_cases.target_mesh = {tm!r}: the file {str(f)!r} is empty (0 bytes)")
 

@@ -21,6 +21,26 @@ element raises ``ValueError`` naming the file, the line or card and the type, un
 ``ignore_other_elements=True`` (then they are skipped and logged).  Missing nodes,
 duplicate labels and non-finite coordinates raise ``ValueError`` with the file,
 line and value.
+
+Readers are found the way exporters are: each is a :class:`MeshReader` registered
+under the entry-point group ``swath_fe.readers`` (the four first-party ones in the
+core ``pyproject.toml``), so a third-party package adds a format without touching
+this module.  :func:`read_target_mesh` picks the reader by file extension.
+
+Why our own parsers for ``.inp`` and ``.bdf`` and meshio for the rest (meshio 5.3.5,
+checked on the bundled ``examples/swath4_fe.inp`` and on small decks):
+
+* meshio's Abaqus reader reads nodes, elements and sets, but drops ``*SHELL SECTION``
+  thicknesses and ``*DENSITY`` (the inertia loads need both), and an element block in
+  an ``*INCLUDE``d file makes it call ``sys.exit`` ("Expected NODE before ELEMENT"),
+  which a library must never do.
+* meshio's Nastran reader reads GRID/CTRIA3/CQUAD4 but drops PSHELL thickness, MAT1
+  density and CONM2 masses, and fails on float THETA/ZOFFS fields
+  (``../shared/docs/fe-notes.md``).
+* Gmsh ``.msh`` and ``.vtu`` carry their data as named arrays, which meshio reads
+  correctly (``thickness`` cell data, ``nodal_mass`` point data), so they go through it.
+
+Imports: numpy, meshio (lazily) and :mod:`swath_fe.loadcases.container` only.
 """
 
 from __future__ import annotations
@@ -28,7 +48,11 @@ from __future__ import annotations
 import logging
 import math
 import re
+import warnings
+from dataclasses import dataclass
+from importlib.metadata import entry_points
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -541,22 +565,108 @@ def read_meshio(path, *, file_format: str | None = None, ignore_other_elements: 
     return tm
 
 
+#: Entry-point group of the FE mesh readers (see :class:`MeshReader`).
+ENTRY_POINT_GROUP = "swath_fe.readers"
+
+
+@dataclass(frozen=True)
+class MeshReader:
+    """One FE shell-mesh format that :func:`read_target_mesh` can read.
+
+    Register an instance under the entry-point group ``swath_fe.readers``::
+
+        [project.entry-points."swath_fe.readers"]
+        myformat = "my_package.module:MY_READER"
+
+    Attributes
+    ----------
+    name : str
+        Short format name (the entry-point name).
+    suffixes : tuple of str
+        Lower-case file extensions with the dot, e.g. ``(".inp",)``.
+    read : callable
+        ``read(path, *, ignore_other_elements=False) -> TargetMesh``; raises
+        ``ValueError`` naming the file (and line or card) for bad input.
+    description : str
+        One line for error messages and ``swath-fe info``.
+    """
+
+    name: str
+    suffixes: tuple
+    read: Callable[..., TargetMesh]
+    description: str
+
+    def __call__(self, path, *, ignore_other_elements: bool = False) -> TargetMesh:
+        return self.read(path, ignore_other_elements=ignore_other_elements)
+
+
+def _read_gmsh(path, *, ignore_other_elements: bool = False) -> TargetMesh:
+    return read_meshio(path, file_format="gmsh", ignore_other_elements=ignore_other_elements)
+
+
+def _read_vtu(path, *, ignore_other_elements: bool = False) -> TargetMesh:
+    return read_meshio(path, file_format="vtu", ignore_other_elements=ignore_other_elements)
+
+
+#: The first-party readers (registered in the core ``pyproject.toml``).
+CALCULIX_READER = MeshReader("calculix", (".inp",), read_inp, "Abaqus / CalculiX input deck (own parser)")
+NASTRAN_READER = MeshReader("nastran", (".bdf", ".nas", ".dat"), read_bdf, "Nastran bulk data (own parser)")
+GMSH_READER = MeshReader("gmsh", (".msh",), _read_gmsh, "Gmsh mesh, via meshio")
+VTU_READER = MeshReader("vtu", (".vtu",), _read_vtu, "VTK unstructured grid, via meshio")
+_BUILT_IN = (CALCULIX_READER, NASTRAN_READER, GMSH_READER, VTU_READER)
+
+_READERS: dict | None = None
+
+
+def list_readers(*, refresh: bool = False) -> dict[str, MeshReader]:
+    """Installed readers by file extension, ``{".inp": MeshReader, ...}``, cached.
+
+    The first-party readers are always present (also when the package runs from a
+    source tree without installed metadata).  A plugin that fails to load, or that is
+    not a :class:`MeshReader`, is skipped with a ``UserWarning`` naming it; a plugin
+    may not take over a first-party extension.
+    """
+    global _READERS
+    if _READERS is not None and not refresh:
+        return dict(_READERS)
+    found = {sfx: r for r in _BUILT_IN for sfx in r.suffixes}
+    own = {id(r) for r in _BUILT_IN}
+    for ep in sorted(entry_points(group=ENTRY_POINT_GROUP), key=lambda e: e.name):
+        try:
+            obj = ep.load()
+        except Exception as exc:  # a broken plugin must not take the others down
+            warnings.warn(f"swath_fe reader plugin {ep.name!r} ({ep.value}) failed to load: "
+                          f"{type(exc).__name__}: {exc}", UserWarning, stacklevel=2)
+            continue
+        if id(obj) in own:
+            continue
+        if not isinstance(obj, MeshReader):
+            warnings.warn(f"swath_fe reader plugin {ep.name!r} ({ep.value}) is {obj!r}, not a "
+                          "swath_fe.loadcases.readers.MeshReader", UserWarning, stacklevel=2)
+            continue
+        for sfx in obj.suffixes:
+            sfx = str(sfx).lower()
+            if sfx in found and id(found[sfx]) in own:
+                warnings.warn(f"swath_fe reader plugin {ep.name!r} ({ep.value}) claims {sfx!r}, which the "
+                              f"first-party {found[sfx].name!r} reader keeps", UserWarning, stacklevel=2)
+                continue
+            found[sfx] = obj
+    _READERS = found
+    return dict(found)
+
+
 def read_target_mesh(path, *, ignore_other_elements: bool = False) -> TargetMesh:
-    """Read an FE shell mesh by its extension: ``.inp``, ``.bdf``/``.nas``/``.dat``,
-    ``.msh`` (Gmsh), ``.vtu`` (see the module docstring)."""
+    """Read an FE shell mesh with the reader registered for its extension
+    (``.inp``, ``.bdf``/``.nas``/``.dat``, ``.msh`` (Gmsh), ``.vtu`` and any plugin's;
+    see the module docstring)."""
     path = Path(path)
     if not path.exists():
         raise ValueError(f"{path}: no such file")
     ext = path.suffix.lower()
-    if ext == ".inp":
-        return read_inp(path, ignore_other_elements=ignore_other_elements)
-    if ext in (".bdf", ".nas", ".dat"):
-        return read_bdf(path, ignore_other_elements=ignore_other_elements)
-    if ext == ".msh":
-        return read_meshio(path, file_format="gmsh", ignore_other_elements=ignore_other_elements)
-    if ext == ".vtu":
-        return read_meshio(path, file_format="vtu", ignore_other_elements=ignore_other_elements)
-    raise ValueError(f"{path}: unknown mesh format {ext!r}; supported: .inp, .bdf/.nas/.dat, .msh, .vtu")
+    readers = list_readers()
+    if ext not in readers:
+        raise ValueError(f"{path}: unknown mesh format {ext!r}; supported: {', '.join(readers)}")
+    return readers[ext](path, ignore_other_elements=ignore_other_elements)
 
 
-__all__ = ["read_target_mesh", "read_inp", "read_bdf", "read_meshio"]
+__all__ = ["MeshReader", "list_readers", "read_target_mesh", "read_inp", "read_bdf", "read_meshio"]
