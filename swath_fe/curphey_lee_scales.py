@@ -36,6 +36,9 @@ the wavelengths in demihull beams (``*_lambda_over_bdemihull``).
 
 Everything here is a pure function (no analysis is run); :func:`closing_metrics`
 reads an existing :class:`swath_fe.analysis.Analysis`.
+
+May import numpy and :mod:`swath_fe.analysis` (for :func:`closing_metrics`); nothing
+imports it but the CLI, the report and the figure scripts.
 """
 
 from __future__ import annotations

@@ -31,6 +31,9 @@ sectional motions are the local ones, sway + x yaw, heave - x pitch, roll.
 Components: ``V2`` (horizontal force, the sideload), ``V3`` (vertical
 shear), ``M`` (transverse, splitting, bending moment), per unit wave
 amplitude; per unit length for each station and integrated over the length.
+
+May import numpy, the ground floor, :mod:`swath_fe.hydro` and :mod:`swath_fe.motions`;
+never the analysis, load cases or CLI above it.
 """
 
 from __future__ import annotations

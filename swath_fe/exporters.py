@@ -22,6 +22,9 @@ for reproducible runs.
 :class:`~swath_fe.loadcases.container.LoadCaseSet` and writes ``manifest.json``
 (schema: ``schemas/manifest.schema.json``) listing every case, its definition, its
 equilibrium residuals and every file written.
+
+May import the ground floor and :mod:`swath_fe.loadcases.container` only: an exporter
+sees the load-case container and nothing of the hydrodynamics.
 """
 
 from __future__ import annotations

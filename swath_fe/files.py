@@ -1,4 +1,7 @@
-"""Small file helpers shared by every stage that writes output."""
+"""Small file helpers shared by every stage that writes output.
+
+Ground floor: imports nothing of swath_fe; every stage that writes a file imports it.
+"""
 
 from __future__ import annotations
 

@@ -7,6 +7,8 @@ configs) and ``examples/README_examples.md``.  Design spirals
 
 Meshes are in waterline axes (origin at mid-length on the centreplane, calm
 waterline z = 0); :func:`to_cad` moves them to CAD placement.
+
+May import numpy, trimesh and :mod:`swath_fe.geometry.meshing` only.
 """
 
 from __future__ import annotations

@@ -20,6 +20,9 @@ xi3 - x xi5 and roll xi4, i.e. eta(x) = T(x) xi for xi = (xi2 .. xi6), and the
 sectional matrices are integrated as sum dx T^T (.) T.  Pitch and yaw get the
 mass matrix's own second moments and the longitudinal-normal hydrostatic
 term rho g V z_B that strips do not see.
+
+May import numpy, scipy and :mod:`swath_fe.mass`; the hydrodynamic input arrives as
+arrays, so it imports no hydro module.
 """
 
 from __future__ import annotations

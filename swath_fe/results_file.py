@@ -21,6 +21,9 @@ time convention, the phase reference and units as attributes)::
     /statistics/<sea state> significant_amplitude, tz, mpm (n_cut, 3); attrs cuts, components
 
 Written atomically (temporary file, then rename).
+
+May import h5py, numpy and the ground floor only; it reads the analysis it is given by
+attribute.
 """
 
 from __future__ import annotations

@@ -55,6 +55,8 @@ SWATH's lower hull is about 1-3), and measured cylinder drag coefficients
 scatter widely at such KC.  Use roll-decay data of the actual design when
 available.  ``drag_coefficient = 0`` and ``linear_fraction = 0`` give the
 undamped potential-flow result, which the report (``report.html``) states.
+
+May import numpy, :mod:`swath_fe.hydro.richardson` and :mod:`swath_fe.motions`.
 """
 
 from __future__ import annotations

@@ -50,6 +50,9 @@ membrane (in-plane) forces and their moments are still right.
 Why write the deck by hand: meshio's Abaqus writer maps quads to CAX4P and writes
 floats too long for ccx's ``*NODE`` reader (see the project's fe-notes).  Floats here
 use ``.10e`` (11 significant digits).
+
+May import numpy, :mod:`swath_fe.exporters`, :mod:`swath_fe.files`,
+:mod:`swath_fe.loadcases.container` and :mod:`.fe_decks`.
 """
 
 from __future__ import annotations

@@ -9,6 +9,8 @@ rigid-body mechanism: CalculiX's SPOOLES then factors the singular matrix withou
 word and prints reactions and displacements that mean nothing.  When a component
 cannot be supported (fewer than three non-collinear nodes, or user-given support
 nodes that miss it) the exporter refuses with an error naming the components.
+
+May import numpy, scipy and :mod:`swath_fe.loadcases.container` only.
 """
 
 from __future__ import annotations

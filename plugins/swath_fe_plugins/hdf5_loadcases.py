@@ -33,6 +33,9 @@ Layout (``schemas/loadcases.schema.json`` describes it, as the JSON document
                                     h5py's compound {r, i}, Pa per m of wave amplitude
 
 Every dataset has a ``units`` attribute.
+
+May import h5py, numpy, :mod:`swath_fe.exporters`, :mod:`swath_fe.files` and
+:mod:`swath_fe.loadcases.container`.
 """
 
 from __future__ import annotations

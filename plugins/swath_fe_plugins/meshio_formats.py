@@ -21,6 +21,9 @@ Files, for ``basename = B``:
 
 meshio cannot write complex arrays: only the real instantaneous values of the
 cases are exported; the complex transfer functions go to the ``hdf5`` exporter.
+
+May import meshio, numpy, :mod:`swath_fe.exporters`, :mod:`swath_fe.files` and
+:mod:`swath_fe.loadcases.container`.
 """
 
 from __future__ import annotations

@@ -18,6 +18,9 @@ hull, so ``PLOAD4`` carries ``P = -face_pressure``.  ``tests/test_exporters.py``
 reads the deck back with an independent parser and checks that the sum of PLOAD4
 (along +normal) and FORCE equals the container's ``-sum(p n A) + sum(F)``.  (No
 Nastran solver is available here; the +normal convention is the documented one.)
+
+May import numpy, :mod:`swath_fe.exporters`, :mod:`swath_fe.files`,
+:mod:`swath_fe.loadcases.container` and :mod:`.fe_decks`.
 """
 
 from __future__ import annotations

@@ -8,6 +8,8 @@ clipping, and coincident vertices are merged at the end.  A ring that collapses
 to a point (a nose tip) or to a line (a knife-edge stern) needs no special
 case: merging turns its band into a fan or a knife edge, and faces left with a
 repeated vertex are dropped.
+
+May import numpy only.
 """
 
 from __future__ import annotations

@@ -6,6 +6,10 @@ Public API::
     solve(section, omega, *, rho=1025.0, g=9.81, irregular_removal=True,
           gap_damping=0.0) -> SectionSolution
     find_resonances(section, omega_min, omega_max, ...) -> list[Resonance]
+
+The package imports numpy, scipy and the ground floor (:mod:`swath_fe.conventions`,
+:mod:`swath_fe.validators`, :mod:`swath_fe.procpool`) only: nothing of the project above
+it.
 """
 
 from .section import Section

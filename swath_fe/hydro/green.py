@@ -39,6 +39,8 @@ frequency needs, so ``u`` is evaluated with our own vectorized scheme:
 
 On the negative real axis (Y = 0) the value is the limit from Im w > 0, which
 is what the |Y| convention requires.
+
+May import numpy and scipy only.
 """
 
 from __future__ import annotations

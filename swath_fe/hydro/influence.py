@@ -12,6 +12,8 @@ form along the source panel:
   the antiderivative of u(KZ) is (u(KZ) + ln Z) / K, so one evaluation of u
   per (field point, panel vertex) gives both the potential and its gradient,
   exactly, including the logarithmic behaviour near the waterline.
+
+May import numpy and the hydro modules :mod:`.green` and :mod:`.section` only.
 """
 
 from __future__ import annotations

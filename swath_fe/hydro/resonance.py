@@ -14,6 +14,9 @@ lambda(w), sampled on the real axis, give the complex root w_p.  Irregular
 frequencies do not appear: the interior-waterplane unknowns keep the system
 regular there.  The root is then polished on the computed response itself
 (a zero of 1/f(w) for the leading mode's radiation force).
+
+May import numpy, the ground floor and the hydro modules below it (section, solver,
+richardson).
 """
 
 from __future__ import annotations

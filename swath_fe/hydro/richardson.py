@@ -36,6 +36,8 @@ fine level's panels and pressures, its error estimates in ``error`` and the
 two raw levels in ``levels``, from which any other linear functional of the
 pressures (the cut loads of :mod:`swath_fe.cut_loads`, demihull forces) is
 extrapolated the same way (:func:`combine`).
+
+May import numpy only.
 """
 
 from __future__ import annotations

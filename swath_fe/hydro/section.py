@@ -5,6 +5,8 @@ bodies, each given by the ordered vertices of its wetted contour, optionally
 mirrored in y = 0 (a twin hull).  The vertices define the geometry; the panels
 on which the source strengths live are laid out here, graded toward the
 waterline and toward corners, where the flow is singular.
+
+May import numpy only.
 """
 
 from __future__ import annotations

@@ -2,6 +2,8 @@
 
 Each function returns the ordered (y, z) vertices of one body's wetted
 contour, ready for :class:`swath_fe.hydro.Section`.
+
+May import numpy only.
 """
 
 from __future__ import annotations

@@ -13,6 +13,9 @@ demihull as an even and an odd problem.  Irregular frequencies of
 surface-piercing bodies are removed with the interior waterplane, and an
 optional dissipative lid on the free surface between hulls imposes
 phi_z = K (1 + i eps) phi on the total potential there.
+
+May import numpy, scipy, the ground floor and the hydro modules section, influence and
+richardson.
 """
 
 from __future__ import annotations

@@ -3,6 +3,8 @@
 Identical sections (a parallel mid-body) are solved once: sections are keyed
 by their rounded contour vertices.  Distinct sections can be solved in a
 process pool (``workers``), since each section is independent.
+
+May import numpy, :mod:`swath_fe.procpool` and the hydro modules section and solver.
 """
 
 from __future__ import annotations

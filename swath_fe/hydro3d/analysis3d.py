@@ -34,6 +34,9 @@ local sway and heave of the strip model); ``by_potential`` keeps all seven.
 Distribution along x: every panel, hydrostatic point and mass element is
 binned into the strip of its station; ``per_length`` is the bin's load over
 its width.
+
+May import numpy, the ground floor, :mod:`swath_fe.geometry`, :mod:`swath_fe.mass`,
+:mod:`swath_fe.motions`, :mod:`swath_fe.cut_loads` and the hydro3d modules.
 """
 
 from __future__ import annotations

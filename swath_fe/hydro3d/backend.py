@@ -18,6 +18,8 @@ F_rad,i = (w^2 A_ij + i w B_ij) xi_j.  Pressures are per unit wave amplitude
 Backends are registered by name in :data:`BACKENDS` (``register_backend``);
 the built-in ones are ``"strip"`` (this module) and ``"capytaine"``
 (:mod:`swath_fe.hydro3d.capytaine_backend`, optional extra ``[3d]``).
+
+May import numpy, :mod:`swath_fe.motions` and the hydro3d package only.
 """
 
 from __future__ import annotations

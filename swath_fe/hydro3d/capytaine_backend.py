@@ -24,6 +24,9 @@ Capytaine's conventions, checked against the project's (theory.md):
 
 The Froude-Krylov forces of this backend and the strip backend agree within
 0.1 % (``tests/test_hydro3d.py``), which checks axes, phases and signs.
+
+May import numpy, capytaine (lazily, the optional extra ``[3d]``) and the hydro3d
+modules backend, mesh and parallel.
 """
 
 from __future__ import annotations

@@ -11,6 +11,8 @@ through the three samples around the largest one.
 
 Wavelengths are given over the maximum OVERALL beam of the wetted hull
 (theory.md section 6).
+
+May import numpy, matplotlib (lazily), the ground floor and :mod:`.analysis3d`.
 """
 
 from __future__ import annotations

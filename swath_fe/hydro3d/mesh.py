@@ -24,6 +24,8 @@ so every end face is captured within 1e-5 L.
 Conventions (theory.md): x forward, y to port, z up, origin on the calm
 waterline.  :class:`PanelMesh` stores normals pointing INTO the body (the
 project's n); solvers that want normals into the fluid (Capytaine) negate them.
+
+May import numpy and scipy only.
 """
 
 from __future__ import annotations

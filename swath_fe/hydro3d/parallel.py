@@ -3,6 +3,8 @@
 Each worker process builds the Capytaine body once (the backend is pickled
 without it) and keeps it for all the frequencies it gets, so Capytaine's
 tabulated Green function and mesh set-up are paid once per process.
+
+May import :mod:`swath_fe.procpool` and dask.distributed (lazily) only.
 """
 
 from __future__ import annotations

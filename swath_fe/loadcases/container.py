@@ -24,6 +24,9 @@ Sign conventions (they matter for every exporter, see ``swath_fe.exporters``):
 The physics that fills these objects (mapping hydrodynamic pressures onto the faces,
 inertia loads, balancing) lives in other modules of :mod:`swath_fe.loadcases`; this
 module only holds and checks the data.
+
+May import numpy and :mod:`swath_fe.conventions` only; the exporters and plugins import
+it.
 """
 
 from __future__ import annotations
