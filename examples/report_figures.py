@@ -622,6 +622,18 @@ REPORT_TICKS = {"swath_cva": [("Fig. 2", "M", 2.0, 1.296), ("Fig. 4", "V2", 10.0
                               ("Fig. 6", "V3", 5.0, 0.883), ("Fig. 6", "V3", 10.0, 1.767)]}
 REPORT_PEAK = {"swath_cva": (3.0, 4.0), "swath1": (3.0, 4.0), "swath4": (3.0, 4.0)}
 REPORT_ROLL_LAMBDA = {"swath4": 17.0}
+#: SWATH 1's Fig. 17 (M): the OCR keeps the right-scale ticks 0.819 and 1.638
+#: (a factor 2) but no left tick; they are compared as left 1.0 and 2.0, an
+#: assumption the printout states.
+REPORT_TICKS_ASSUMED = {"swath1": [("Fig. 17", "M", 1.0, 0.819), ("Fig. 17", "M", 2.0, 1.638)]}
+#: The report's conclusions (p. 52 of the seed OCR): "2 < Amplitude of peak
+#: bending moment [/ (Delta A)] < ..." (the upper bound is not legible), and
+#: "Significant amplitude of bending moment [/ (Delta_1 d)] < 0.5", Delta_1 one
+#: hull's displacement, d from middraft to the neutral axis; Figs. 20-22 run
+#: to Hs = 30 ft.
+REPORT_PEAK_M_MIN = 2.0
+REPORT_SIG_M_MAX = 0.5
+REPORT_HS_MAX = 30 * 0.3048
 
 
 def roll_peaks(ship):
@@ -638,8 +650,11 @@ def roll_peaks(ship):
     return out
 
 
-def comparison(ships):
-    """Side-by-side: the report's printed values against the computed ones (text and dict)."""
+def comparison(ships, sig_table=None):
+    """Side-by-side: the report's printed values against the computed ones (text and dict).
+
+    ``sig_table``: :func:`fig_significant`'s table (Figs. 20-22), for the
+    conclusions' bound on the significant bending moment."""
     lines = ["Report (DTNSRDC 77-0061) against computed, B_m = maximum overall beam", ""]
     data = {}
     for sh in ships:
@@ -675,6 +690,22 @@ def comparison(ships):
                 got = left * sh.scales.right_over_left(comp)
                 lines.append(f"  {fig} tick pair, {comp}: left {left:g} -> right report {right:.3f}, computed {got:.3f}"
                              f" ({100 * (got / right - 1):+.1f} %)")
+        for fig, comp, left, right in REPORT_TICKS_ASSUMED.get(sh.key, []):
+            got = left * sh.scales.right_over_left(comp)
+            lines.append(f"  {fig} right tick {right:.3f} (left tick not legible, taken as {left:g}): computed "
+                         f"{got:.3f} ({100 * (got / right - 1):+.1f} %)")
+        pk = m.get("peak_M_left", float("nan"))
+        lines.append(f"  peak M / (Delta A) (Figs. 2, 10, 17)  report conclusions > {REPORT_PEAK_M_MIN:g}   strip {pk:.2f}")
+        d["peak_M_over_delta_a"] = pk
+        if sig_table is not None and sh.key in sig_table:
+            t = sig_table[sh.key]
+            hs = np.asarray(t["hs"])
+            sel = hs <= REPORT_HS_MAX + 1e-9
+            nd = np.asarray(t["M"])[sel] / (0.5 * sh.scales.weight * sh.scales.d)
+            k = int(np.argmax(nd))
+            lines.append(f"  significant M / (Delta_1 d), Hs <= 30 ft (Fig. 20)  report conclusions < {REPORT_SIG_M_MAX:g}"
+                         f"   strip max {nd[k]:.3f} at Hs = {hs[sel][k]:g} m")
+            d["significant_M_over_delta1_d_max"] = float(nd[k])
         j = fig13_ratio(sh)
         f13_lines, f13 = fig13_text(sh)
         lines.extend(f13_lines)
@@ -699,12 +730,17 @@ REPORT_FIG13 = {
 }
 
 
-def _roll_window(ship):
-    tn = ship.a.motions.natural_periods.get("roll", float("nan"))
+def _roll_window(ship, half_width=0.10):
+    """Frequencies within +-10 % of the roll resonance: the coupled sway-roll
+    root (where the damped roll RAO peaks; the uncoupled roll period lies
+    10-20 % off it), else the uncoupled one."""
+    tn = ship.a.motions.coupled_natural_periods.get("roll", float("nan"))
+    if not math.isfinite(tn):
+        tn = ship.a.motions.natural_periods.get("roll", float("nan"))
     w = ship.omega
     if not math.isfinite(tn):
         return np.ones(w.size, bool)
-    return np.abs(w - 2 * np.pi / tn) < 0.25 * 2 * np.pi / tn
+    return np.abs(w - 2 * np.pi / tn) < half_width * 2 * np.pi / tn
 
 
 def report_form_loads(ship):
@@ -717,8 +753,9 @@ def report_form_loads(ship):
 
 def fig13_table(ship):
     """Per standard cut: the diffraction (primary) peak of M and the roll
-    (secondary) peak, in Delta A, strip model; the roll peak also in the
-    report's inertia-only form."""
+    (secondary) peak, the largest |M| within +-10 % of the coupled roll
+    frequency, in Delta A, strip model; the roll peak also in the report's
+    inertia-only form."""
     from swath_fe.curphey_lee_scales import diffraction_peak
 
     s = ship.scales.left("M")
@@ -749,7 +786,7 @@ def fig13_text(ship):
     lines = [f"  Fig. 13 (the report's is SWATH 4's): M / (Delta A) at three locations, strip 3D; 'report form' = "
              "without the heel of the weight (m g xi4) of the deck and strut between the midpoint and the cut, "
              "which the report's Tables 1-3 leave out",
-             "    location                     primary peak        near roll resonance (max)  "
+             "    location                     primary peak        roll resonance +-10 % (max) "
              "report form: near roll, /junction   report (text; lambda/B_m)",
              "                                 lambda/B_m  M/DA    lambda/B_m  M/DA  /junction"]
     for cut, lab in CUT_LABELS.items():
@@ -805,8 +842,8 @@ def fig_along_structure(ship, out):
             ax.axvline(x, color="0.6", ls=":", lw=0.9)
             ax.annotate(lab, xy=(x, 0.02), xycoords=("data", "axes fraction"), rotation=90, fontsize=7,
                         ha="right", va="bottom", color="0.35")
-        ax.set_xlabel("path along the structure, m: cross deck y from the midpoint to the strut centreline b, "
-                      "then down the strut, b + (h - z)", fontsize=8)
+        ax.set_xlabel("path, m: deck y (midpoint to strut centreline b), then b + (h - z) down the strut",
+                      fontsize=8)
         ax.set_ylabel(LEFT_LABEL["M"])
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
@@ -821,9 +858,7 @@ def fig_along_structure(ship, out):
 
 def fig13_ratio(ship):
     """Roll-resonance peak of M at the junction and at the strut waterline (strip, Delta A)."""
-    tn = ship.a.motions.natural_periods.get("roll", float("nan"))
-    w = ship.omega
-    near = np.abs(w - 2 * np.pi / tn) < 0.25 * 2 * np.pi / tn if math.isfinite(tn) else np.ones(w.size, bool)
+    near = _roll_window(ship)
     out = {}
     for cut in ("crossdeck_strut_junction", "strut_waterline"):
         out[cut.replace("crossdeck_strut_", "")] = float(np.abs(ship.load(cut, "M"))[near].max() / ship.scales.left("M"))
@@ -874,7 +909,7 @@ def main(argv=None):
     sig = fig_significant(ships, out, hs)
     written.append(out / "significant_amplitudes_pm.png")
     text = summary_text(ships, sig)
-    comp_text, comp_data = comparison(ships)
+    comp_text, comp_data = comparison(ships, sig)
     text = text + "\n" + comp_text
     write_text_atomic(out / "summary.txt", text)
     payload = {
@@ -890,6 +925,10 @@ def main(argv=None):
     }
     write_text_atomic(out / "summary.json", json.dumps(_jsonable(payload), indent=2) + "\n")
     print(text)
+    missing = [str(p) for p in written if not (Path(p).is_file() and Path(p).stat().st_size > 0)]
+    if missing:
+        raise RuntimeError(f"figures missing or empty: {', '.join(missing)}")
+    print("figures: " + ", ".join(Path(p).name for p in written))
     print(f"wrote {len(written)} figures, summary.txt and summary.json to {out} in "
           f"{time.perf_counter() - t0:.1f} s")
     return 0

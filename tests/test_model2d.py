@@ -111,8 +111,9 @@ def test_heave_period_and_fig23_decomposition(ship2d):
         # SWATH 1 cannot pass Fig. 23's "heave small at the peak": its heave
         # natural wavelength (T_H = 10.0 s in Table 4; 9.98 s here, 4.31
         # overall beams) lies on its restrained-body peak (4.37 beams, 1.3 %
-        # away), where the potential-flow heave RAO is 6.4 and heave is 1.9
-        # times the restrained body's |M|.  That coincidence is asserted
+        # away), where the potential-flow heave RAO is 6.4 and heave's part of
+        # M (6.5e8 N m) is as large as the restrained body's (6.5e8 N m) and
+        # nearly opposite (|M| = 3.4e8 N m).  That coincidence is asserted
         # here; Fig. 23's statement then holds in the wavelengths that
         # are clear of the heave resonance (below).
         assert abs(lob_heave / lob[j] - 1) < 0.05, (lob_heave, lob[j])
