@@ -483,11 +483,9 @@ def check_normals(seg: Segment, sol) -> float:
 # ----------------------------------------------------------------------------------
 def representative_section(analysis):
     """The hydro Section of the representative station (for the resonance finder)."""
-    from swath_fe.hydro import Section
+    from swath_fe.geometry import station_section
 
-    st = analysis.stations[analysis.representative]
-    pts = [np.asarray(c, dtype=float) for c in st.contours]
-    return Section(pts if len(pts) > 1 else pts[0], mirror=st.mirror, n_panels=analysis.settings.n_panels)
+    return station_section(analysis.stations[analysis.representative], n_panels=analysis.settings.n_panels)
 
 
 def design_wave(analysis, *, resonances=None, margin: float = 0.05, cut: str = "crossdeck_midpoint") -> dict:

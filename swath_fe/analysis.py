@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .geometry import KIND_DRY, Hull
+from .geometry import KIND_DRY, Hull, station_sections
 from .hydro.resonance import Resonance, find_resonances
 from .hydro.strips import StripSolution, solve_stations
 from .cut_loads import COMPONENTS, Cut, CutLoads, cut_loads
@@ -268,27 +268,10 @@ def base_grid(b_m: float, settings: AnalysisSettings) -> np.ndarray:
     return np.sqrt(2 * np.pi * settings.g / lam)
 
 
-MIN_STATION_PANELS = 24
-
-
-def _girth(contours) -> float:
-    return float(sum(np.sum(np.hypot(*np.diff(np.asarray(c, dtype=float), axis=0).T)) for c in contours))
-
-
 def _sections(stations, n_panels):
-    """Sections of the stations: ``n_panels`` on the largest girth, and
-    proportionally fewer (at least 24) on the smaller sections toward the
-    ends, which keeps the panel size about uniform along the hull."""
-    from .hydro import Section
-
-    girths = [_girth(st.contours) for st in stations]
-    gmax = max(girths) if girths else 1.0
-    out = []
-    for st, gi in zip(stations, girths):
-        pts = [np.asarray(c, dtype=float) for c in st.contours]
-        n = int(max(MIN_STATION_PANELS, min(n_panels, round(n_panels * gi / gmax))))
-        out.append(Section(pts if len(pts) > 1 else pts[0], mirror=st.mirror, n_panels=n))
-    return out
+    """Sections of the stations with the girth panel rule
+    (:func:`swath_fe.geometry.station_sections`)."""
+    return station_sections(stations, n_panels)
 
 
 def _solve(stations, sections, omega, settings, callback):

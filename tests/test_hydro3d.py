@@ -193,7 +193,7 @@ def test_froude_krylov_swath4_both_backends_near_exact(swath4_hull, swath4_mesh)
     edge-midpoint points per triangle); this bounds their FK difference by
     their measured discretisation errors (trimmed SWATH 4: 3D 0.05 / 0.09 /
     0.32 %, strip 0.02 / 0.25 / 1.4 % in sway / heave / roll)."""
-    from swath_fe.analysis import _sections
+    from swath_fe.geometry import station_sections
     from swath_fe.geometry import KIND_DRY
     from swath_fe.hydro.strips import solve_stations
     from swath_fe.hydro3d.backend import generalized_normals, incident_pressure, integrate, strip_result
@@ -208,7 +208,7 @@ def test_froude_krylov_swath4_both_backends_near_exact(swath4_hull, swath4_mesh)
         exact = exact + incident_pressure(mid, w, 1025.0, 9.81) @ generalized_normals(mid, nA / 3)
     scale = np.abs(exact[:, :3]).max(axis=0)
     st = [s for s in hull.stations(n=40) if s.kind != KIND_DRY]
-    strips = solve_stations(_sections(st, 60), np.array([s.x for s in st]), np.array([s.dx for s in st]), w,
+    strips = solve_stations(station_sections(st, 60), np.array([s.x for s in st]), np.array([s.dx for s in st]), w,
                             workers=1)
     f_strip = strip_result(strips).froude_krylov[:, :3]
     body = make_body(swath4_mesh)

@@ -26,8 +26,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from swath_fe.analysis import _sections, load_example, model_2d
-from swath_fe.geometry import KIND_DRY
+from swath_fe.analysis import load_example, model_2d
+from swath_fe.geometry import KIND_DRY, station_sections
 from swath_fe.hydro.strips import StripSolution, solve_stations
 from swath_fe.cut_loads import Cut
 from swath_fe.mass import build_ship_mass, section_layout
@@ -52,7 +52,7 @@ def _model(key, omega_fn):
     ship = build_ship_mass(lays, x, dx, mc, displacement=hydro.displacement, x_b=hydro.lcb, h=st.neutral_axis_height)
     b_m = overall_beam(stations)
     w = omega_fn(b_m, cfg["reference"]["heave_period"])
-    sol = solve_stations(_sections([stations[rep]], st.n_panels), x[rep:rep + 1], dx[rep:rep + 1], w,
+    sol = solve_stations(station_sections([stations[rep]], st.n_panels), x[rep:rep + 1], dx[rep:rep + 1], w,
                          workers=1).solutions[0]
     # only the midship station is solved: the 2D model reads nothing else
     strips = StripSolution(x=x, dx=dx, solutions=tuple(sol if i == rep else None for i in range(len(stations))),

@@ -606,20 +606,18 @@ def with_mapping_sections(analysis, fd: FrequencyData, points: np.ndarray, norma
     if picks.size > MAPPING_SECTIONS_MAX:
         picks = picks[np.unique(np.round(np.linspace(0, picks.size - 1, MAPPING_SECTIONS_MAX)).astype(int))]
     picks = picks[np.min(np.abs(picks[:, None] - fd.x[None, :]), axis=1) > 1e-6]
-    from swath_fe.analysis import MIN_STATION_PANELS, _girth
-    from swath_fe.hydro import Section
+    from swath_fe.geometry import contour_girth, girth_panel_count, station_section
     from swath_fe.hydro.strips import solve_stations
 
     st = analysis.settings
-    gmax = max(_girth(s.contours) for s in analysis.stations)
+    gmax = max(contour_girth(s.contours) for s in analysis.stations)
     secs, xs = [], []
     for xv in picks:
         station = hull.section_at(float(xv))
         if station.kind == "dry" or not station.contours:
             continue
-        pts = [np.asarray(c, dtype=float) for c in station.contours]
-        n = int(max(MIN_STATION_PANELS, min(st.n_panels, round(st.n_panels * _girth(station.contours) / gmax))))
-        secs.append(Section(pts if len(pts) > 1 else pts[0], mirror=station.mirror, n_panels=n))
+        n = girth_panel_count(contour_girth(station.contours), gmax, st.n_panels)
+        secs.append(station_section(station, n_panels=n))
         xs.append(float(xv))
     if not secs:
         return fd, info
