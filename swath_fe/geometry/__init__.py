@@ -12,9 +12,9 @@ origin on the centreplane at the calm waterline, SI units) and offers
 * :meth:`Hull.particulars`: principal dimensions (lengths, beams, draft, hull
   separation, maximum sectional area), the quantities of Table 4 of the report.
 
-Modules (each imports only those listed before it, plus numpy/trimesh)
-----------------------------------------------------------------------
-``tolerances``    :data:`TOL` (every tolerance) and :data:`LENGTH_UNITS`
+Modules (each imports only those listed before it, numpy, trimesh and swath_fe.conventions)
+-----------------------------------------------------------------------------------------
+``tolerances``    :data:`TOL` (every tolerance)
 ``slicing``       :func:`slice_mesh` (all planes in one vectorised pass), the
                   waterline clip and the 2D polygon helpers of the cuts
 ``stations``      :class:`Station`, the station assembly from a cut, and
@@ -35,7 +35,7 @@ Public API
 panel_size) -> tuple[Station]``, ``hull.section_at(x)``,
 ``hull.hydrostatics(*, z_g, kg, rho) -> Hydrostatics``,
 ``hull.particulars(*, n) -> Particulars``, ``slice_mesh(...)`` (low level),
-``TOL`` (every tolerance), ``LENGTH_UNITS``, ``station_section(station, *,
+``TOL`` (every tolerance), ``station_section(station, *,
 n_panels, panel_size)``, ``station_sections(stations, n_panels)``,
 ``check_placement(hull, ...)``.  Mesh-building helpers for parametric hulls are in
 :mod:`swath_fe.geometry.meshing`.
@@ -71,12 +71,11 @@ from .stations import (
     station_section,
     station_sections,
 )
-from .tolerances import LENGTH_UNITS, TOL, Tolerances
+from .tolerances import TOL, Tolerances
 
 __all__ = [
     "TOL",
     "Tolerances",
-    "LENGTH_UNITS",
     "Hull",
     "Station",
     "Hydrostatics",

@@ -9,10 +9,10 @@ placement; each station's record is made by
 :func:`swath_fe.geometry.stations.assemble_station`), :meth:`Hull.hydrostatics`
 and :meth:`Hull.particulars`.
 
-May import: numpy, trimesh (lazily, in the builders) and the geometry modules
-below it: :mod:`~swath_fe.geometry.tolerances`,
-:mod:`~swath_fe.geometry.slicing`, :mod:`~swath_fe.geometry.stations`,
-:mod:`~swath_fe.geometry.hydrostatics`.
+May import: numpy, trimesh (lazily, in the builders), :mod:`swath_fe.conventions`
+(length units) and the geometry modules below it:
+:mod:`~swath_fe.geometry.tolerances`, :mod:`~swath_fe.geometry.slicing`,
+:mod:`~swath_fe.geometry.stations`, :mod:`~swath_fe.geometry.hydrostatics`.
 """
 
 from __future__ import annotations
@@ -24,10 +24,12 @@ from typing import Sequence
 
 import numpy as np
 
+from swath_fe.conventions import LENGTH_UNITS
+
 from .hydrostatics import Hydrostatics, Particulars, wetted_hydrostatics
 from .slicing import clean_polyline, clip_below_waterline, polygon_moments, slice_mesh, wet_pieces
 from .stations import Station, assemble_station
-from .tolerances import LENGTH_UNITS, TOL
+from .tolerances import TOL
 
 LOG = logging.getLogger(__name__)
 
@@ -520,18 +522,11 @@ class Hull:
     def hydrostatics(
         self, *, z_g: float | None = None, kg: float | None = None, rho: float = 1025.0
     ) -> Hydrostatics:
-        """Hydrostatics of the wetted hull.
+        """Hydrostatics of the wetted hull (the mesh clipped at ``z = 0``).
 
-        Parameters
-        ----------
-        z_g : float, keyword-only, optional
-            Height of the centre of gravity above the waterline, m (theory.md
-            convention, positive up; Table 4's "VCG above waterline").
-        kg : float, optional
-            Alternatively the height of the centre of gravity above the keel
-            (lowest wetted point), m: ``z_g = kg - draft``.  Give one or neither.
-        rho : float
-            Water density, kg/m^3.
+        ``z_g`` (centre of gravity above the waterline, m) or ``kg`` (above the
+        keel, m), one or neither, and ``rho`` (kg/m^3) are as in
+        :func:`swath_fe.geometry.hydrostatics.wetted_hydrostatics`.
 
         Returns
         -------

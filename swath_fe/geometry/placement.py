@@ -5,7 +5,7 @@ wrong length unit, a monohull, a waterline above the mesh or the cross deck,
 or a SWATH floating on its lower hulls is rejected with a one-line message
 naming the config key and the value.
 
-May import: numpy, :mod:`swath_fe.geometry.tolerances` and
+May import: numpy, :mod:`swath_fe.conventions` (length units) and
 :mod:`swath_fe.geometry.slicing` (the :class:`~swath_fe.geometry.hull.Hull`
 is only read through its public attributes).
 """
@@ -16,8 +16,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from swath_fe.conventions import LENGTH_UNITS
+
 from .slicing import slice_mesh
-from .tolerances import LENGTH_UNITS
 
 if TYPE_CHECKING:  # annotations only
     from .hull import Hull

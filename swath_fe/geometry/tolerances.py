@@ -1,8 +1,8 @@
-"""Geometric tolerances and the length units of hull files.
+"""Geometric tolerances.
 
-Holds :class:`Tolerances` and its one instance :data:`TOL` (every tolerance of
-the geometry package, in one place) and :data:`LENGTH_UNITS` (metres per unit
-of the units a hull file may be given in, ``hull.units`` of the config).
+Holds :class:`Tolerances` and its one instance :data:`TOL`: every tolerance of
+the geometry package, in one place.  (The length units a hull file may be
+given in are :data:`swath_fe.conventions.LENGTH_UNITS`.)
 
 May import: the standard library only (it is the ground floor of
 :mod:`swath_fe.geometry`).
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["TOL", "Tolerances", "LENGTH_UNITS"]
+__all__ = ["TOL", "Tolerances"]
 
 
 @dataclass(frozen=True)
@@ -51,15 +51,3 @@ class Tolerances:
 
 
 TOL = Tolerances()
-
-#: Length units accepted by :meth:`Hull.from_file`, in metres per unit.
-LENGTH_UNITS: dict[str, float] = {
-    "m": 1.0,
-    "dm": 0.1,
-    "cm": 0.01,
-    "mm": 0.001,
-    "km": 1000.0,
-    "in": 0.0254,
-    "ft": 0.3048,
-    "yd": 0.9144,
-}
