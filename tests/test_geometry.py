@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from swath_fe.geometry import TOL, Hull, slice_mesh
+from swath_fe.geometry import MIN_STATION_PANELS, TOL, Hull, contour_girth, slice_mesh, station_section, station_sections
 from swath_fe.geometry.meshing import triangulate_polygon
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -405,6 +405,31 @@ def test_sections_build_for_every_station(gen, ship):
         else:
             assert isinstance(s.section, Section)
             assert s.section.mirror
+
+
+@needs_hydro
+def test_one_route_from_station_to_section_with_explicit_panel_rules(gen):
+    """Station.section and the analysis' girth rule both go through station_section.
+
+    Station.section keeps the station's own panel count; station_sections (the
+    rule the analysis and the load-case mapping use) gives n_panels to the
+    section of largest girth and round(n_panels * girth / largest girth), at
+    least MIN_STATION_PANELS, to the others, so the panel length is about the
+    same on every section that is not at the minimum."""
+    hull, _ = gen.load_config_hull(EXAMPLES / "swath4.toml")
+    wet = [s for s in hull.stations(40, n_panels=40) if s.kind != "dry"]
+    own = [s.section for s in wet]
+    assert all(sec.n_panels == 40 and sec.mirror for sec in own)
+    routed = station_section(wet[0], n_panels=40)
+    assert np.array_equal(routed.panels.midpoints, own[0].panels.midpoints)
+    secs = station_sections(wet, 60)
+    girth = np.array([contour_girth(s.contours) for s in wet])
+    counts = np.array([sec.n_panels for sec in secs])
+    assert counts[np.argmax(girth)] == 60
+    assert np.array_equal(counts, np.maximum(MIN_STATION_PANELS, np.round(60 * girth / girth.max())))
+    above = counts > MIN_STATION_PANELS
+    size = girth[above] / counts[above]
+    assert size.max() / size.min() < 1.1
 
 
 @needs_hydro
