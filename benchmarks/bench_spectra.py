@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Timing of swath_fe.spectra: response statistics on a 100-frequency grid.
+"""Timing of swath_fe.statistics.response: response statistics on a 100-frequency grid.
 
 Run: ``.venv/bin/python benchmarks/bench_spectra.py``. Prints the mean wall time
 per call of :func:`response_statistics` (no pole, two poles) and of a 20-point
@@ -12,11 +12,11 @@ import time
 
 import numpy as np
 
-from swath_fe.spectra import (
+from swath_fe.statistics import (
     Jonswap,
     PiersonMoskowitz,
     PoleTerm,
-    Resonance,
+    SpectralResonance,
     response_statistics,
     significant_amplitude_vs_hs,
 )
@@ -34,8 +34,8 @@ def main() -> None:
     w = np.linspace(0.2, 4.0, 100)
     h = 1.0 / (1.0 - (w / 1.2) ** 2 - 0.3j * w)
     poles = [
-        PoleTerm.from_resonance(Resonance(0.9, 1e4), peak=20.0),
-        PoleTerm.from_resonance(Resonance(1.7, 1e6), peak=-5.0j),
+        PoleTerm.from_resonance(SpectralResonance(0.9, 1e4), peak=20.0),
+        PoleTerm.from_resonance(SpectralResonance(1.7, 1e6), peak=-5.0j),
     ]
     h_total = h + sum(p(w) for p in poles)
     spec = Jonswap(3.0, 8.0)

@@ -470,7 +470,7 @@ def fig_decomposition(ship, out):
 def significant_amplitudes(ship, hs):
     """{comp: (significant amplitudes (k,), max energy fraction outside the grid)}."""
     from swath_fe.curphey_lee_scales import resonance_mask
-    from swath_fe.spectra import PiersonMoskowitz, SpectralGridWarning, significant_amplitude_vs_hs
+    from swath_fe.statistics import PiersonMoskowitz, SpectralGridWarning, significant_amplitude_vs_hs
 
     keep = ~resonance_mask(ship.omega, ship.a.resonances, N_WIDTHS)
     w = ship.omega[keep]

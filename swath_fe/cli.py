@@ -147,7 +147,6 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=No
     from swath_fe.config import export_basename
     from swath_fe.exporters import export
     from swath_fe.loadcases import TargetMesh, build_load_cases, design_wave, phase_set
-    from swath_fe.statistics import SeaState as StatSeaState
 
     lc = dict(config.data.get("load_cases", {}))
     if not lc.get("enabled", True):
@@ -163,9 +162,7 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=No
         target = TargetMesh(points=v[used], cells=[("tri", inv.reshape(-1, 3))])
     cut, comp = lc.get("response", ["crossdeck_midpoint", "M"])
     level = lc.get("level")
-    ss = None
-    if level is None and sea_states:
-        ss = StatSeaState.from_parameters(sea_states[0].parameters, duration=float(sea_states[0].duration))
+    ss = sea_states[0] if level is None and sea_states else None
     import warnings
 
     with warnings.catch_warnings():
@@ -195,7 +192,7 @@ def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], 
 
     The gap resonances of the analysis enter the statistics as pole terms
     fitted to the adaptive grid's samples (:func:`swath_fe.statistics.fit_pole_terms`),
-    integrated in closed form by :func:`swath_fe.spectra.response_statistics`.
+    integrated in closed form by :func:`swath_fe.statistics.response_statistics`.
     Each sea state uses its own transfer functions: the quadratic roll
     damping linearised on that sea state's roll-velocity standard deviation
     (:meth:`swath_fe.analysis.Analysis.sea_state_model`).  The peaks are of
@@ -217,8 +214,7 @@ def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], 
     failures : list of dict
         Statistics that could not be computed (recorded, not raised).
     """
-    from swath_fe import spectra
-    from swath_fe.statistics import fit_pole_terms
+    from swath_fe.statistics import ENERGY_OUTSIDE_TOLERANCE, SpectralGridWarning, fit_pole_terms, response_statistics
 
     omega = np.asarray(analysis.omega, dtype=float)
     lob = np.asarray(analysis.lambda_over_bm, dtype=float)
@@ -228,7 +224,7 @@ def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], 
     rows = []
     for ss in sea_states:
         outside = float(ss.spectrum.energy_fraction_outside(omega[0], omega[-1]))
-        if outside > spectra.ENERGY_OUTSIDE_TOLERANCE:
+        if outside > ENERGY_OUTSIDE_TOLERANCE:
             notes.append(
                 f"sea state {ss.name!r}: {outside:.1%} of the wave energy lies outside the frequency grid "
                 f"[{omega[0]:.4g}, {omega[-1]:.4g}] rad/s; its response statistics are truncated to the grid"
@@ -266,9 +262,8 @@ def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], 
                 try:
                     with warnings.catch_warnings():
                         # Reported once per sea state above, with its fraction.
-                        warnings.simplefilter("ignore", spectra.SpectralGridWarning)
-                        st = spectra.response_statistics(omega, Hs, ss.spectrum, resonances=poles,
-                                                        duration=ss.duration)
+                        warnings.simplefilter("ignore", SpectralGridWarning)
+                        st = response_statistics(omega, Hs, ss.spectrum, resonances=poles, duration=ss.duration)
                     entry.update(significant_amplitude=_finite_or_none(st.significant_amplitude),
                                  mpm=None if st.mpm is None else _finite_or_none(st.mpm),
                                  tz=_finite_or_none(st.tz))

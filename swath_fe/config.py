@@ -11,7 +11,7 @@ Its builders hand each stage the object it takes:
 * :meth:`Config.hull` -> :class:`swath_fe.geometry.Hull`
 * :meth:`Config.settings` -> :class:`swath_fe.analysis.AnalysisSettings`
 * :meth:`Config.mass` -> :class:`swath_fe.mass.MassConfig`
-* :meth:`Config.sea_states` -> tuple of :class:`SeaState`
+* :meth:`Config.sea_states` -> tuple of :class:`swath_fe.statistics.SeaState`
 
 Every problem is one :class:`ValueError` whose message names the file, the key
 path (``mass.z_g``, ``sea_states[1].tp``) and the offending value.
@@ -35,15 +35,18 @@ import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
 from swath_fe.files import schema_path
 
+if TYPE_CHECKING:  # annotations only; the statistics are imported when used
+    from swath_fe.statistics.seastates import SeaState
+
 LOG = logging.getLogger(__name__)
 
-__all__ = ["SCHEMA_PATH", "Config", "SeaState", "load_config", "config_schema", "validate_data", "key_path",
+__all__ = ["SCHEMA_PATH", "Config", "load_config", "config_schema", "validate_data", "key_path",
            "check_value", "export_basename", "place_hull"]
 
 #: The configuration schema (JSON Schema draft 2020-12).
@@ -61,27 +64,6 @@ def config_schema() -> dict:
     """The configuration schema as a dict (cached; do not mutate)."""
     with open(SCHEMA_PATH, encoding="utf-8") as fh:
         return json.load(fh)
-
-
-@dataclass(frozen=True)
-class SeaState:
-    """One configured sea state.
-
-    Attributes
-    ----------
-    name : str
-        Unique label used in the outputs.
-    spectrum : swath_fe.spectra.WaveSpectrum
-    duration : float, s
-        Exposure time of the most probable maximum.
-    parameters : dict
-        The config entry with its defaults (spectrum, hs, tp, gamma, duration_hours).
-    """
-
-    name: str
-    spectrum: Any
-    duration: float
-    parameters: dict
 
 
 @dataclass(frozen=True)
@@ -213,22 +195,14 @@ class Config:
 
         Returns
         -------
-        tuple of SeaState
+        tuple of swath_fe.statistics.SeaState
+            Named as in the config, with the exposure time ``duration_hours``
+            and, for Pierson-Moskowitz, the config's ``environment.g``.
         """
-        from swath_fe import spectra
+        from swath_fe.statistics.seastates import SeaState
 
         g = float(self.data["environment"]["g"])
-        out = []
-        for entry in self.data["sea_states"]:
-            kind, hs = entry["spectrum"], float(entry["hs"])
-            if kind == "pierson-moskowitz":
-                spec = spectra.PiersonMoskowitz(hs, g=g)
-            elif kind == "bretschneider":
-                spec = spectra.Bretschneider(hs, float(entry["tp"]))
-            else:
-                spec = spectra.Jonswap(hs, float(entry["tp"]), float(entry["gamma"]))
-            out.append(SeaState(entry["name"], spec, 3600.0 * float(entry["duration_hours"]), dict(entry)))
-        return tuple(out)
+        return tuple(SeaState.from_parameters(entry, g=g) for entry in self.data["sea_states"])
 
 
 def place_hull(path, *, units: str = "m", scale: float = 1.0, translate=(0.0, 0.0, 0.0), draft: float | None = None,

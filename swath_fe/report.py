@@ -148,8 +148,7 @@ def figure_loads(analysis) -> str:
 def figure_significant(analysis) -> str:
     import matplotlib.pyplot as plt
 
-    from .spectra import PiersonMoskowitz, response_statistics
-    from .statistics import fit_pole_terms
+    from .statistics import PiersonMoskowitz, fit_pole_terms, response_statistics
 
     import warnings
 

@@ -214,11 +214,11 @@ def _check_settings(settings: dict, path: Path, fields_: set) -> None:
 
 def _check_sea_states(sea_states, path: Path) -> None:
     """Every sea state's keys and values, before any variant runs."""
-    from .statistics import SeaState
+    from .statistics import SPECTRUM_KINDS, SeaState
 
     if not isinstance(sea_states, list):
         raise ValueError(f"{path}: sweep.sea_states must be an array of tables ([[sweep.sea_states]]), got {sea_states!r}")
-    spectra_ = ("pierson-moskowitz", "bretschneider", "jonswap")
+    spectra_ = tuple(SPECTRUM_KINDS)
     for i, s in enumerate(sea_states):
         where = f"sweep.sea_states[{i}]"
         if not isinstance(s, dict):
@@ -247,7 +247,7 @@ def _check_sea_states(sea_states, path: Path) -> None:
         if spec == "bretschneider" and "gamma" in s:
             raise ValueError(f"{path}: {where}.gamma = {s['gamma']!r} is not allowed for spectrum {spec!r}")
         try:
-            SeaState(**s).build()
+            SeaState.from_parameters(s)
         except (TypeError, ValueError) as exc:
             raise ValueError(f"{path}: {where}: {exc}") from None
 
@@ -339,7 +339,7 @@ def evaluate_variant(variant: dict) -> dict:
         res["heave_period"] = float(a.motions.natural_periods.get("heave", float("nan")))
         res["roll_period"] = float(a.motions.natural_periods.get("roll", float("nan")))
         res["displacement"] = float(a.hydrostatics.displacement)
-        seas = [SeaState(**s) for s in variant.get("sea_states", [])]
+        seas = [SeaState.from_parameters(s) for s in variant.get("sea_states", [])]
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             stats = load_statistics(a, seas) if seas else {}

@@ -15,8 +15,7 @@ from swath_fe.analysis import AnalysisSettings, analyse
 from swath_fe.geometry import Hull
 from swath_fe.mass import MassConfig
 from swath_fe.results_file import read_results_hdf5, write_results_hdf5
-from swath_fe.spectra import PiersonMoskowitz, response_statistics
-from swath_fe.statistics import SeaState, fit_pole_terms, load_statistics
+from swath_fe.statistics import PiersonMoskowitz, SeaState, fit_pole_terms, load_statistics, response_statistics
 
 TWIN = PrismaticTwin(length=40.0, yc=6.0, zc=-4.0, radius=1.5, width=0.8, top=4.0, n_arc=120)
 H_DECK = 3.0
@@ -101,7 +100,7 @@ def test_statistics_inside_the_grid_and_the_gap_resonance_share(hull):
     from scipy import integrate, interpolate
 
     from swath_fe.hydro.resonance import find_resonances
-    from swath_fe.spectra import SpectralGridWarning
+    from swath_fe.statistics import SpectralGridWarning
 
     sec = hull.section_at(0.0, n_panels=40).section
     res = find_resonances(sec, 1.2, 2.2)

@@ -11,7 +11,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from swath_fe import spectra
+from swath_fe.statistics import seastates as spectra
 from swath_fe.analysis import AnalysisSettings
 from swath_fe.config import SCHEMA_PATH, Config, config_schema, load_config, validate_data
 from swath_fe.mass import MassConfig

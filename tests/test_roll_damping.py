@@ -29,7 +29,7 @@ from swath_fe.roll_damping import (
     REGULAR_FACTOR, STOCHASTIC_FACTOR, UNDAMPED, RollDampingConfig, contour_roll_shape, damp_2d,
     damp_strip, roll_velocity_std, with_roll_damping,
 )
-from swath_fe.spectra import PiersonMoskowitz
+from swath_fe.statistics import PiersonMoskowitz
 
 RHO, G = 1025.0, 9.81
 L = 30.0

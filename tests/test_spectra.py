@@ -1,4 +1,4 @@
-"""Tests of swath_fe.spectra: wave spectra, response statistics, analytic resonances.
+"""Tests of swath_fe.statistics (seastates, response): wave spectra, response statistics, analytic resonances.
 
 Layers: closed forms and independent quadrature (scipy.integrate.quad, written
 here without the library's quadrature), published constants (ITTC 1978,
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy import integrate, special
 
-from swath_fe.spectra import (
+from swath_fe.statistics import (
     PM_ALPHA,
     PM_BETA,
     Bretschneider,
@@ -23,8 +23,8 @@ from swath_fe.spectra import (
     Jonswap,
     PiersonMoskowitz,
     PoleTerm,
-    Resonance,
     SpectralGridWarning,
+    SpectralResonance,
     response_moments,
     response_statistics,
     significant_amplitude_vs_hs,
@@ -200,7 +200,7 @@ def test_partial_moment_closed_form_vs_quad():
         (lambda: Jonswap(2.0, 8.0, gamma=0.5), r"Jonswap: gamma must be >= 1, got gamma=0\.5"),
         (lambda: Jonswap(2.0, 8.0, sigma_b=-0.1), r"sigma_b=-0\.1"),
         (lambda: Jonswap(0.0, 8.0), r"Jonswap: hs must be positive.*hs=0\.0"),
-        (lambda: Resonance(1.0, -5.0), r"Resonance: q_factor.*q_factor=-5\.0"),
+        (lambda: SpectralResonance(1.0, -5.0), r"Resonance: q_factor.*q_factor=-5\.0"),
         (lambda: PoleTerm(1.0 + 0.01j, 1.0), r"Im < 0"),
     ],
 )
@@ -223,7 +223,7 @@ def test_bad_grids_raise():
     with pytest.raises(ValueError, match=r"duration=5\.0 s must exceed Tz"):
         response_statistics(w, np.ones(20), s, duration=5.0)
     with pytest.raises(TypeError, match="PoleTerm"):
-        response_statistics(w, np.ones(20), s, resonances=[Resonance(1.0, 100.0)])
+        response_statistics(w, np.ones(20), s, resonances=[SpectralResonance(1.0, 100.0)])
 
 
 # ---------------------------------------------------------------------------
@@ -437,7 +437,7 @@ def brute_force_moment(h, poles, n, a=A_GRID, b=B_GRID, spectrum=SPEC_RES):
 def make_pole(wr, q, scale=0.4, phase=1.0 + 0.7j):
     # |R| ~ sqrt(Gamma) keeps the pole's share of m0 O(1) whatever Q
     gamma = wr / (2 * q)
-    return PoleTerm.from_resonance(Resonance(wr, q), residue=scale * math.sqrt(gamma) * phase)
+    return PoleTerm.from_resonance(SpectralResonance(wr, q), residue=scale * math.sqrt(gamma) * phase)
 
 
 @pytest.mark.parametrize("q", [1e3, 1e6])
@@ -481,7 +481,7 @@ def test_resonance_grid_point_on_peak_and_background_input():
 
 def test_two_resonances_and_peak_parametrization():
     p1 = make_pole(0.8, 2e3)
-    res2 = Resonance(1.3, 5e4)
+    res2 = SpectralResonance(1.3, 5e4)
     peak2 = 30.0 * (0.2 - 1.0j)
     p2 = PoleTerm.from_resonance(res2, peak=peak2)
     assert p2(np.array([res2.omega]))[0] == pytest.approx(peak2, rel=1e-12)

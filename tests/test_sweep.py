@@ -41,7 +41,7 @@ def dask_sweep(tmp_path_factory):
     return spec, rows, d
 
 
-@pytest.mark.filterwarnings("ignore::swath_fe.spectra.SpectralGridWarning")
+@pytest.mark.filterwarnings("ignore::swath_fe.statistics.SpectralGridWarning")
 def test_four_variant_sweep_on_a_dask_local_cluster(dask_sweep):
     spec, rows, d = dask_sweep
     assert len(rows) == 4 and all("error" not in r for r in rows), [r.get("error") for r in rows]
@@ -56,7 +56,7 @@ def test_four_variant_sweep_on_a_dask_local_cluster(dask_sweep):
     assert set(sig) == {"M", "V2", "V3"}
 
 
-@pytest.mark.filterwarnings("ignore::swath_fe.spectra.SpectralGridWarning")
+@pytest.mark.filterwarnings("ignore::swath_fe.statistics.SpectralGridWarning")
 def test_rerun_skips_cached_variants_and_records_failures(dask_sweep, tmp_path):
     spec, rows, d = dask_sweep
     again = run_sweep(spec, d / "out", workers=1)

@@ -357,7 +357,7 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
         "level_source": source,
         "response_at_phase": A * abs(X),
         "sea_state": None if sea_state is None else {
-            "spectrum": sea_state.spectrum, "hs": float(sea_state.hs),
+            "spectrum": sea_state.kind, "hs": float(sea_state.hs),
             "tp": None if sea_state.tp is None else float(sea_state.tp),
             "gamma": float(sea_state.gamma), "label": sea_state.label},
         "duration": None if sea_state is None else float(sea_state.duration),

@@ -55,7 +55,7 @@ MESHIO_TYPES: Mapping[str, str] = MappingProxyType({"tri": "triangle", "quad": "
 DEGENERATE_AREA_RTOL = 1e-12
 
 #: Units of the container's arrays.
-UNITS: Mapping[str, str] = MappingProxyType(
+ARRAY_UNITS: Mapping[str, str] = MappingProxyType(
     {
         "points": "m",
         "thickness": "m",
@@ -583,7 +583,7 @@ def default_metadata() -> dict[str, Any]:
         "pressure_sign": "positive into the hull (against the outward face normal); force on structure = -p n A",
         "normal_convention": "right-hand rule on node order, pointing out of the hull into the water",
         "axes": "x forward, y to port, z up; origin on the calm waterline at the centreplane",
-        "units": dict(UNITS),
+        "units": dict(ARRAY_UNITS),
         "software": "swath-fe",
         "software_version": __version__,
         "inputs": {},

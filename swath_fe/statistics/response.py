@@ -1,49 +1,32 @@
-"""Irregular seas: wave spectra and short-term response statistics.
+"""Short-term statistics of a linear response in irregular seas.
 
-This module implements ``theory.md`` section 5 (and parts 4 and 7 of issue 4):
-one-sided wave-elevation spectra, spectral moments of a linear response
-``S_R(w) = |H(w)|^2 S_eta(w)``, significant amplitudes, mean zero-crossing
-periods, bandwidth and most probable maxima, with an analytic treatment of
-sharp (near-trapped) resonances given as complex poles.
+Holds what turns a sampled transfer function ``H(omega)`` and a wave spectrum
+into statistics (``theory.md`` section 5): the pole handling of sharp
+(near-trapped) resonances -- :class:`SpectralResonance` (a resonance as
+frequency and Q), :class:`PoleTerm` (a pole with its residue) and
+:func:`fit_pole_terms` (residues fitted to the samples across a resonance) --,
+the composite quadrature and the closed-form Cauchy integrals of the pole
+terms, :func:`response_moments`, :func:`response_statistics` ->
+:class:`ResponseStatistics` (significant amplitude, Tz, bandwidth, most
+probable maxima) and :func:`significant_amplitude_vs_hs` -> :class:`HsSweep`.
+
+May import: numpy, scipy and :mod:`swath_fe.statistics.seastates` (the
+spectra).  It knows nothing of the ship: the cut loads of an analysis are
+combined with it in :mod:`swath_fe.statistics.cut_load_statistics`.
 
 Conventions
 -----------
-* ``omega`` is the circular wave frequency in rad/s; spectra are one-sided,
-  ``S_eta(omega)`` in m^2 s/rad, so that ``m0 = int_0^inf S_eta dw`` is the
-  variance of the elevation in m^2.
-* Spectral moments ``m_n = int_0^inf w^n S(w) dw``.
-* Significant wave height ``Hs = 4 sqrt(m0)`` (exactly, by construction of every
-  spectrum here). The significant *amplitude* of a response is ``2 sqrt(m0)``
-  (theory.md section 5); the significant *double amplitude* (crest to trough,
+* Spectral moments of the response ``S_R(w) = |H(w)|^2 S_eta(w)``,
+  ``m_n = int w^n S_R(w) dw`` over the grid's range.
+* The significant *amplitude* of a response is ``2 sqrt(m0)`` (theory.md
+  section 5); the significant *double amplitude* (crest to trough,
   "significant height" of the response) is ``4 sqrt(m0)``.
 * Transfer functions are per unit wave amplitude (A = 1 m), complex with the
   project's time dependence ``x(t) = Re[X exp(-i w t)]``. A damped (causal)
   resonance is then a pole in the lower half plane, ``w_p = w_r - i w_r/(2Q)``.
 
-Spectra
--------
-:class:`PiersonMoskowitz`
-    Pierson & Moskowitz (1964), one parameter (the spectrum used by
-    Curphey & Lee, 1977).
-:class:`Bretschneider`
-    Bretschneider / ITTC two-parameter spectrum (ITTC 1978), built from
-    ``(hs, tp)``, or with :meth:`Bretschneider.from_tz` /
-    :meth:`Bretschneider.from_t1`.
-:class:`Jonswap`
-    Hasselmann et al. (1973), peak enhancement normalized numerically so that
-    ``4 sqrt(m0) = Hs`` exactly.
-
 References
 ----------
-.. [PM64] Pierson, W. J. and Moskowitz, L. (1964). A proposed spectral form for
-   fully developed wind seas based on the similarity theory of
-   S. A. Kitaigorodskii. J. Geophys. Res. 69(24), 5181-5190.
-.. [ITTC78] ITTC (1978). Report of the Seakeeping Committee, 15th ITTC, The
-   Hague; ITTC Recommended Procedures 7.5-02-07-02.1, "Seakeeping experiments"
-   (two-parameter spectrum in terms of Hs and T1).
-.. [H73] Hasselmann, K. et al. (1973). Measurements of wind-wave growth and swell
-   decay during the Joint North Sea Wave Project (JONSWAP). Dtsch. Hydrogr. Z.,
-   Erg.-H. A(8), No. 12.
 .. [LH52] Longuet-Higgins, M. S. (1952). On the statistical distribution of the
    heights of sea waves. J. Mar. Res. 11, 245-266.
 .. [CLH56] Cartwright, D. E. and Longuet-Higgins, M. S. (1956). The statistical
@@ -54,44 +37,34 @@ References
 
 from __future__ import annotations
 
-import abc
-import dataclasses
 import logging
 import math
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy import integrate, interpolate, special
+from scipy import interpolate
+
+from .seastates import WaveSpectrum, positive_parameter
 
 LOG = logging.getLogger(__name__)
 
 __all__ = [
-    "G_DEFAULT",
-    "PM_ALPHA",
-    "PM_BETA",
+    "ENERGY_OUTSIDE_TOLERANCE",
+    "GAUSS_ORDER",
+    "SUBINTERVAL_FRACTION",
     "SpectralGridWarning",
-    "WaveSpectrum",
-    "PiersonMoskowitz",
-    "Bretschneider",
-    "Jonswap",
-    "Resonance",
+    "SpectralResonance",
     "PoleTerm",
+    "fit_pole_terms",
     "ResponseStatistics",
     "HsSweep",
     "response_moments",
     "response_statistics",
     "significant_amplitude_vs_hs",
 ]
-
-#: Gravity default, m/s^2 (theory.md section 1).
-G_DEFAULT = 9.81
-#: Phillips constant of the Pierson-Moskowitz spectrum [PM64].
-PM_ALPHA = 8.1e-3
-#: Shape constant beta of the Pierson-Moskowitz spectrum, with w0 = g / U19.5 [PM64].
-PM_BETA = 0.74
 
 # Tolerances, in one place.
 #: Fraction of the wave energy allowed outside the frequency grid before warning.
@@ -100,8 +73,6 @@ ENERGY_OUTSIDE_TOLERANCE = 5e-3
 GAUSS_ORDER = 8
 #: Largest quadrature sub-interval, as a fraction of max(peak frequency, w).
 SUBINTERVAL_FRACTION = 0.025
-#: Relative tolerance of the adaptive quadratures used for numerical moments.
-QUAD_EPSREL = 1e-12
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(GAUSS_ORDER)
 
@@ -113,381 +84,17 @@ class SpectralGridWarning(UserWarning):
     """The frequency grid misses a significant part of the wave energy."""
 
 
-def _check_positive(owner: str, name: str, value: Any) -> float:
-    """Return ``value`` as float, or raise ValueError naming it when not > 0 and finite."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{owner}: {name} must be a positive finite number, got {value!r}") from None
-    if not (math.isfinite(x) and x > 0.0):
-        raise ValueError(f"{owner}: {name} must be positive and finite, got {name}={value!r}")
-    return x
-
-
 # ---------------------------------------------------------------------------
-# Wave spectra
-# ---------------------------------------------------------------------------
-
-
-class WaveSpectrum(abc.ABC):
-    """One-sided wave-elevation spectrum ``S_eta(omega)``.
-
-    Concrete spectra are frozen dataclasses exposing the attributes ``hs``
-    (significant wave height, m) and ``tp`` (peak period, s), and the methods
-    below. Moments ``m_n`` with ``n >= 4`` diverge for the ``omega^-5`` tail of
-    every spectrum here and are returned as ``inf``.
-    """
-
-    hs: float
-    tp: float
-
-    @abc.abstractmethod
-    def __call__(self, omega: Any) -> np.ndarray:
-        """Spectral density.
-
-        Parameters
-        ----------
-        omega : (n,) float, rad/s
-            Circular frequencies (any shape is accepted; ``omega <= 0`` gives 0).
-
-        Returns
-        -------
-        (n,) float, m^2 s/rad
-            ``S_eta(omega)``, same shape as ``omega``.
-        """
-
-    @abc.abstractmethod
-    def moment(self, n: float) -> float:
-        """Spectral moment ``m_n = int_0^inf w^n S(w) dw``, m^2 (rad/s)^n."""
-
-    @property
-    def peak_frequency(self) -> float:
-        """Peak circular frequency ``w_p = 2 pi / tp``, rad/s."""
-        return 2.0 * math.pi / self.tp
-
-    @property
-    def tz(self) -> float:
-        """Mean zero up-crossing period ``2 pi sqrt(m0 / m2)``, s."""
-        return 2.0 * math.pi * math.sqrt(self.moment(0) / self.moment(2))
-
-    @property
-    def t1(self) -> float:
-        """Mean (centroid) period ``T1 = 2 pi m0 / m1``, s."""
-        return 2.0 * math.pi * self.moment(0) / self.moment(1)
-
-    def partial_moment(self, n: float, omega_min: float, omega_max: float) -> float:
-        """Moment over a frequency band, ``int_{w_min}^{w_max} w^n S(w) dw``.
-
-        Parameters
-        ----------
-        n : float
-            Order of the moment.
-        omega_min, omega_max : float, rad/s
-            Band limits, ``0 <= omega_min <= omega_max`` (``omega_max`` may be inf).
-
-        Returns
-        -------
-        float, m^2 (rad/s)^n
-        """
-        lo, hi = float(omega_min), float(omega_max)
-        if not (0.0 <= lo <= hi):
-            raise ValueError(f"partial_moment: need 0 <= omega_min <= omega_max, got {lo!r}, {hi!r}")
-        if lo == hi:
-            return 0.0
-
-        def f(w: float) -> float:
-            return float(self(np.array([w]))[0]) * w**n
-
-        wp = self.peak_frequency
-        pieces = [lo] + [x for x in (0.5 * wp, wp, 2.0 * wp) if lo < x < hi] + [hi]
-        total = 0.0
-        for a, b in zip(pieces[:-1], pieces[1:]):
-            val, _ = integrate.quad(f, a, b, epsabs=0.0, epsrel=QUAD_EPSREL, limit=200)
-            total += val
-        return total
-
-    def energy_fraction_outside(self, omega_min: float, omega_max: float) -> float:
-        """Fraction of ``m0`` lying outside ``[omega_min, omega_max]`` (rad/s)."""
-        inside = self.partial_moment(0, omega_min, omega_max)
-        return max(0.0, 1.0 - inside / self.moment(0))
-
-
-def _bretschneider_partial(a: float, b: float, n: float, lo: float, hi: float) -> float:
-    """``int_lo^hi w^n a w^-5 exp(-b w^-4) dw``, closed form.
-
-    With ``x = b w^-4`` the integral is ``(a/4) b^{(n-4)/4} int x^{-n/4} e^{-x} dx``,
-    an incomplete gamma function of order ``s = 1 - n/4`` (``n < 4``); ``n = 4``
-    gives the exponential integral ``E1``.
-    """
-    x_lo = math.inf if lo <= 0.0 else b / lo**4
-    x_hi = 0.0 if math.isinf(hi) else b / hi**4
-    if n < 4:
-        s = 1.0 - n / 4.0
-        # Q(s, x_hi) - Q(s, x_lo): accurate for small bands in either tail.
-        frac = special.gammaincc(s, x_hi) - special.gammaincc(s, x_lo)
-        return 0.25 * a * b ** (-s) * special.gamma(s) * float(frac)
-    if n == 4:
-        if x_hi == 0.0:
-            return math.inf
-        e_lo = 0.0 if math.isinf(x_lo) else float(special.exp1(x_lo))
-        return 0.25 * a * (float(special.exp1(x_hi)) - e_lo)
-    if math.isinf(hi):
-        return math.inf
-    val, _ = integrate.quad(
-        lambda w: a * w ** (n - 5.0) * math.exp(-b / w**4) if w > 0 else 0.0,
-        lo, hi, epsabs=0.0, epsrel=QUAD_EPSREL, limit=200,
-    )
-    return val
-
-
-class _BretschneiderForm(WaveSpectrum):
-    """Shared closed forms of ``S = a w^-5 exp(-b w^-4)``.
-
-    Moments (``n < 4``): ``m_n = (a/4) b^{(n-4)/4} Gamma(1 - n/4)``; hence
-    ``m0 = a / (4 b)``, peak ``w_p^4 = 4 b / 5``,
-    ``Tz = 2 pi / (pi b)^{1/4}`` and ``T1 = 2 pi / (Gamma(3/4) b^{1/4})``.
-    """
-
-    @property
-    @abc.abstractmethod
-    def _ab(self) -> tuple[float, float]:
-        """Coefficients ``(a, b)`` in SI units."""
-
-    def __call__(self, omega: Any) -> np.ndarray:
-        a, b = self._ab
-        w = np.asarray(omega, dtype=float)
-        pos = w > 0.0
-        ws = np.where(pos, w, 1.0)
-        # exp underflows to 0 cleanly; no overflow is possible since b / w^4 >= 0.
-        return np.where(pos, a * ws**-5 * np.exp(-b / ws**4), 0.0)
-
-    def moment(self, n: float) -> float:
-        a, b = self._ab
-        if n >= 4:
-            return math.inf
-        s = 1.0 - n / 4.0
-        return 0.25 * a * b ** (-s) * special.gamma(s)
-
-    def partial_moment(self, n: float, omega_min: float, omega_max: float) -> float:
-        lo, hi = float(omega_min), float(omega_max)
-        if not (0.0 <= lo <= hi):
-            raise ValueError(f"partial_moment: need 0 <= omega_min <= omega_max, got {lo!r}, {hi!r}")
-        a, b = self._ab
-        return _bretschneider_partial(a, b, n, lo, hi)
-
-    @property
-    def peak_frequency(self) -> float:
-        return (0.8 * self._ab[1]) ** 0.25
-
-    @property
-    def tz(self) -> float:
-        return 2.0 * math.pi / (math.pi * self._ab[1]) ** 0.25
-
-    @property
-    def t1(self) -> float:
-        return 2.0 * math.pi / (special.gamma(0.75) * self._ab[1] ** 0.25)
-
-
-@dataclass(frozen=True)
-class PiersonMoskowitz(_BretschneiderForm):
-    r"""Pierson-Moskowitz spectrum of a fully developed sea [PM64].
-
-    ``S(w) = alpha g^2 w^-5 exp(-beta (w0 / w)^4)``, ``w0 = g / U19.5``,
-    ``alpha = 8.1e-3`` (Phillips constant), ``beta = 0.74``, U19.5 the wind speed
-    19.5 m above the sea surface.
-
-    Parametrization by Hs. The moments of ``a w^-5 exp(-b w^-4)`` are
-    ``m_n = (a/4) b^{(n-4)/4} Gamma(1 - n/4)`` (substitute ``x = b w^-4``), so
-    ``m0 = alpha g^2 / (4 beta w0^4)``. Imposing ``Hs = 4 sqrt(m0)`` exactly gives
-    ``beta w0^4 = 4 alpha g^2 / Hs^2``, i.e.
-
-    ``S(w) = alpha g^2 w^-5 exp(-4 alpha g^2 / (Hs^2 w^4))``
-
-    (``4 alpha g^2 = 3.118`` with g = 9.81, the familiar ``3.11 / Hs^2``) and
-    ``Hs = 2 sqrt(alpha / beta) U19.5^2 / g = 0.2093 U19.5^2 / g``.
-    Derived periods: ``w_p = (16 alpha g^2 / (5 Hs^2))^{1/4}``,
-    ``Tz = Tp (0.8 / pi)^{1/4} = 0.7104 Tp``, ``T1 = Tp 0.8^{1/4} / Gamma(3/4) = 0.7718 Tp``.
-
-    Parameters
-    ----------
-    hs : float, m
-        Significant wave height, ``4 sqrt(m0)``.
-    g : float, m/s^2
-        Gravity (keyword-only).
-    """
-
-    hs: float
-    _: dataclasses.KW_ONLY
-    g: float = G_DEFAULT
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "hs", _check_positive("PiersonMoskowitz", "hs", self.hs))
-        object.__setattr__(self, "g", _check_positive("PiersonMoskowitz", "g", self.g))
-
-    @classmethod
-    def from_wind_speed(cls, u19_5: float, *, g: float = G_DEFAULT) -> PiersonMoskowitz:
-        """Spectrum for the wind speed ``u19_5`` (m/s, at 19.5 m): ``Hs = 2 sqrt(alpha/beta) U^2 / g``."""
-        u = _check_positive("PiersonMoskowitz.from_wind_speed", "u19_5", u19_5)
-        g = _check_positive("PiersonMoskowitz.from_wind_speed", "g", g)
-        return cls(2.0 * math.sqrt(PM_ALPHA / PM_BETA) * u * u / g, g=g)
-
-    @property
-    def wind_speed(self) -> float:
-        """Wind speed U19.5 (m/s) of the fully developed sea with this Hs."""
-        return math.sqrt(self.hs * self.g / (2.0 * math.sqrt(PM_ALPHA / PM_BETA)))
-
-    @property
-    def _ab(self) -> tuple[float, float]:
-        a = PM_ALPHA * self.g**2
-        return a, 4.0 * a / self.hs**2
-
-    @property
-    def tp(self) -> float:  # type: ignore[override]
-        """Peak period, s (derived from hs)."""
-        return 2.0 * math.pi / self.peak_frequency
-
-
-@dataclass(frozen=True)
-class Bretschneider(_BretschneiderForm):
-    r"""Bretschneider / ITTC two-parameter spectrum [ITTC78].
-
-    ``S(w) = (5/16) Hs^2 w_p^4 w^-5 exp(-(5/4) (w_p / w)^4)``, ``w_p = 2 pi / Tp``,
-    which has ``4 sqrt(m0) = Hs`` exactly and its maximum at ``w_p``.
-
-    Equivalent forms (exact constants, from the moments of
-    ``a w^-5 exp(-b w^-4)``, see :class:`PiersonMoskowitz`):
-
-    * mean period ``T1 = 2 pi m0/m1``: ``b = (2 pi / Gamma(3/4))^4 / T1^4 = 691.17 / T1^4``,
-      ``a = b Hs^2 / 4 = 172.79 Hs^2 / T1^4``: the ITTC form
-      ``173 Hs^2 T1^-4 w^-5 exp(-691 T1^-4 w^-4)`` (the ITTC constants are these,
-      rounded; here the exact values are used);
-    * zero-crossing period ``Tz``: ``b = 16 pi^3 / Tz^4 = 496.1 / Tz^4``,
-      ``a = 4 pi^3 Hs^2 / Tz^4 = 124.0 Hs^2 / Tz^4``;
-    * ``Tz = (0.8/pi)^{1/4} Tp = 0.7104 Tp``, ``T1 = 0.8^{1/4} Tp / Gamma(3/4) = 0.7718 Tp``.
-
-    With ``Tp`` equal to the Pierson-Moskowitz peak period for the same Hs this
-    is the Pierson-Moskowitz spectrum.
-
-    Parameters
-    ----------
-    hs : float, m
-        Significant wave height.
-    tp : float, s
-        Peak period. Use :meth:`from_tz` or :meth:`from_t1` for the other periods.
-    """
-
-    hs: float
-    tp: float
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "hs", _check_positive("Bretschneider", "hs", self.hs))
-        object.__setattr__(self, "tp", _check_positive("Bretschneider", "tp", self.tp))
-
-    @classmethod
-    def from_tz(cls, hs: float, tz: float) -> Bretschneider:
-        """Spectrum from Hs (m) and the mean zero-crossing period Tz (s): ``Tp = Tz (pi/0.8)^{1/4}``."""
-        tz = _check_positive("Bretschneider.from_tz", "tz", tz)
-        return cls(hs, tz * (math.pi / 0.8) ** 0.25)
-
-    @classmethod
-    def from_t1(cls, hs: float, t1: float) -> Bretschneider:
-        """Spectrum from Hs (m) and the mean period T1 (s) (ITTC): ``Tp = T1 Gamma(3/4) / 0.8^{1/4}``."""
-        t1 = _check_positive("Bretschneider.from_t1", "t1", t1)
-        return cls(hs, t1 * special.gamma(0.75) / 0.8**0.25)
-
-    @property
-    def _ab(self) -> tuple[float, float]:
-        b = 1.25 * (2.0 * math.pi / self.tp) ** 4
-        return 0.25 * b * self.hs**2, b
-
-    @property
-    def peak_frequency(self) -> float:
-        return 2.0 * math.pi / self.tp
-
-
-@dataclass(frozen=True)
-class Jonswap(WaveSpectrum):
-    r"""JONSWAP spectrum [H73], normalized to ``4 sqrt(m0) = Hs`` exactly.
-
-    ``S(w) = C (5/16) Hs^2 w_p^4 w^-5 exp(-(5/4)(w_p/w)^4) gamma^r``,
-    ``r = exp(-(w - w_p)^2 / (2 sigma^2 w_p^2))``, ``sigma = sigma_a`` for
-    ``w <= w_p`` and ``sigma_b`` above. Instead of the fitted factor
-    ``C ~ 1 - 0.287 ln(gamma)`` the normalization is computed: with
-    ``x = w / w_p`` and ``s(x) = x^-5 exp(-5/4 x^-4) gamma^r(x)``,
-    ``S(w) = (Hs^2 / 16) s(w/w_p) / (w_p I_0)``, ``I_n = int_0^inf x^n s(x) dx``,
-    evaluated by adaptive quadrature on ``[0, 1 + 40 sigma_b]`` (relative tolerance
-    1e-12) plus the closed-form Bretschneider tail beyond, where
-    ``gamma^r - 1 < 1e-300``. Moments are ``m_n = (Hs^2/16) w_p^n I_n / I_0``.
-    The maximum is at ``w_p`` for every gamma (both factors are stationary there),
-    and ``gamma = 1`` gives :class:`Bretschneider` ``(hs, tp)``.
-
-    Parameters
-    ----------
-    hs : float, m
-        Significant wave height.
-    tp : float, s
-        Peak period.
-    gamma : float
-        Peak enhancement factor, ``>= 1`` (3.3 is the JONSWAP mean).
-    sigma_a, sigma_b : float
-        Peak widths below and above ``w_p`` (0.07 and 0.09 [H73]).
-    """
-
-    hs: float
-    tp: float
-    gamma: float = 3.3
-    _: dataclasses.KW_ONLY
-    sigma_a: float = 0.07
-    sigma_b: float = 0.09
-    _norm: float = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        for name in ("hs", "tp", "gamma", "sigma_a", "sigma_b"):
-            object.__setattr__(self, name, _check_positive("Jonswap", name, getattr(self, name)))
-        if self.gamma < 1.0:
-            raise ValueError(f"Jonswap: gamma must be >= 1, got gamma={self.gamma!r}")
-        object.__setattr__(self, "_norm", self._shape_moment(0))
-
-    def _shape(self, x: np.ndarray) -> np.ndarray:
-        """Unnormalized shape ``s(x)``, ``x = w / w_p`` (x > 0)."""
-        sig = np.where(x <= 1.0, self.sigma_a, self.sigma_b)
-        r = np.exp(-((x - 1.0) ** 2) / (2.0 * sig**2))
-        return x**-5 * np.exp(-1.25 / x**4) * self.gamma**r
-
-    def _shape_moment(self, n: float) -> float:
-        """``I_n = int_0^inf x^n s(x) dx`` (n < 4)."""
-        x_t = 1.0 + 40.0 * self.sigma_b
-
-        def f(x: float) -> float:
-            return float(self._shape(np.array([x]))[0]) * x**n if x > 0.0 else 0.0
-
-        total = 0.0
-        for a, b in ((0.0, 0.5), (0.5, 1.0), (1.0, min(2.0, x_t)), (min(2.0, x_t), x_t)):
-            if b > a:
-                total += integrate.quad(f, a, b, epsabs=0.0, epsrel=QUAD_EPSREL, limit=200)[0]
-        return total + _bretschneider_partial(1.0, 1.25, n, x_t, math.inf)
-
-    def __call__(self, omega: Any) -> np.ndarray:
-        w = np.asarray(omega, dtype=float)
-        wp = self.peak_frequency
-        pos = w > 0.0
-        x = np.where(pos, w, wp) / wp
-        return np.where(pos, (self.hs**2 / 16.0) * self._shape(x) / (wp * self._norm), 0.0)
-
-    def moment(self, n: float) -> float:
-        if n >= 4:
-            return math.inf
-        return (self.hs**2 / 16.0) * self.peak_frequency**n * self._shape_moment(n) / self._norm
-
-
-# ---------------------------------------------------------------------------
-# Resonances
+# Resonance poles
 # ---------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class Resonance:
-    """A sharp resonance as reported by a resonance finder.
+class SpectralResonance:
+    """A sharp resonance as the response statistics take it: resonant frequency
+    and quality factor (any resonance finder's result converts to it, e.g.
+    :class:`swath_fe.hydro.resonance.Resonance` through
+    :meth:`PoleTerm.from_resonance`).
 
     Parameters
     ----------
@@ -502,8 +109,8 @@ class Resonance:
     q_factor: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "omega", _check_positive("Resonance", "omega", self.omega))
-        object.__setattr__(self, "q_factor", _check_positive("Resonance", "q_factor", self.q_factor))
+        object.__setattr__(self, "omega", positive_parameter("SpectralResonance", "omega", self.omega))
+        object.__setattr__(self, "q_factor", positive_parameter("SpectralResonance", "q_factor", self.q_factor))
 
     @property
     def omega_p(self) -> complex:
@@ -550,7 +157,7 @@ class PoleTerm:
         omega = getattr(resonance, "omega", None)
         if omega is None:
             omega = getattr(resonance, "omega_r", None)
-        res = Resonance(omega, getattr(resonance, "q_factor", None))
+        res = SpectralResonance(omega, getattr(resonance, "q_factor", None))
         if (residue is None) == (peak is None):
             raise ValueError("PoleTerm.from_resonance: give exactly one of residue= or peak=")
         if residue is None:
@@ -586,6 +193,42 @@ def _as_pole(obj: Any) -> PoleTerm:
         f"resonances: expected PoleTerm (or an object with omega_p and residue), got {type(obj).__name__}; "
         "build one with PoleTerm.from_resonance(resonance, residue=...)"
     )
+
+
+def fit_pole_terms(omega, H, resonances, *, span: float = 3.0) -> list:
+    """Residues of the resonances' poles in a sampled transfer function.
+
+    Parameters
+    ----------
+    omega : (n,) float, rad/s
+    H : (n,) complex
+    resonances : sequence of objects with ``pole`` (complex) and ``omega``
+    span : float
+        Samples within ``span`` half-widths of each pole are used.
+
+    Returns
+    -------
+    list of PoleTerm (resonances with fewer than 4 samples nearby are
+    skipped: the grid did not resolve them and they are left out)
+    """
+    omega = np.asarray(omega, dtype=float)
+    H = np.asarray(H, dtype=complex)
+    out = []
+    for r in resonances:
+        wp = complex(r.pole)
+        gam = -wp.imag
+        if not gam > 0:
+            continue
+        near = np.abs(omega - wp.real) <= span * gam
+        if near.sum() < 4:
+            LOG.info("resonance at %.6g rad/s: %d samples across it, no pole term", wp.real, near.sum())
+            continue
+        w = omega[near]
+        A = np.column_stack([1.0 / (w - wp), np.ones_like(w), w - wp.real])
+        coef, *_ = np.linalg.lstsq(A, H[near], rcond=None)
+        if abs(coef[0]) > 0:
+            out.append(PoleTerm(wp, complex(coef[0])))
+    return out
 
 
 # ---------------------------------------------------------------------------
@@ -934,7 +577,7 @@ def response_statistics(omega: Any, H: Any, spectrum: WaveSpectrum, *, resonance
     frac = (m0 - float(bg[0])) / m0 if m0 > 0.0 else 0.0
     n_cycles = mpm = mpm_ochi = None
     if duration is not None:
-        duration = _check_positive("response_statistics", "duration", duration)
+        duration = positive_parameter("response_statistics", "duration", duration)
         n_cycles = duration / tz
         if not n_cycles > 1.0:
             raise ValueError(f"response_statistics: duration={duration!r} s must exceed Tz={tz!r} s")
