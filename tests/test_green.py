@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.special import exp1
 
-from swath_fe.hydro.green import green, green_gradient, u_and_ulog
+from swath_fe.hydro.green import ScaledU, green, green_gradient, u_and_ulog
 from swath_fe.hydro.influence import WaveInfluence, rankine
 from swath_fe.hydro.section import PanelSet
 
@@ -27,6 +27,22 @@ def test_u_matches_scipy_over_the_second_quadrant():
     assert np.allclose(v, ref + np.log(w.real + 1j * np.maximum(w.imag, 0.0)), rtol=1e-10, atol=1e-12)
     # The regular part at the origin is -gamma.
     assert u_and_ulog(np.array([0j]))[1][0] == pytest.approx(-0.5772156649015329)
+
+
+def test_scaled_u_matches_the_pointwise_function():
+    # ScaledU (the influence coefficients' batched u(K Z), with ln Z and the
+    # lattice angles precomputed) against scipy, over all three regions of
+    # the scheme, and its regular part at Z = 0.
+    rng = np.random.default_rng(2)
+    r = 10 ** rng.uniform(-3, 1.0, 4000)  # |K Z| up to 600 (scipy overflows beyond)
+    th = rng.uniform(np.pi / 2, np.pi, r.size)
+    Z = np.concatenate([r * np.exp(1j * th), -r[:100] + 0j, 1j * r[:100], [0j]])
+    K = np.array([0.03, 0.7, 5.0, 60.0])
+    U = ScaledU(Z)(K)
+    w = K[:, None] * Z[None, :-1]
+    ref = np.exp(w) * exp1(w.real + 1j * np.maximum(w.imag, 1e-300))
+    assert np.max(np.abs(U[:, :-1] - ref) / np.abs(ref)) < 1e-11
+    assert np.allclose(U[:, -1], -0.5772156649015329 - np.log(K), rtol=1e-14)
 
 
 @pytest.mark.parametrize("zeta,Y", [(-0.5, 0.7), (-1.2, -2.0), (-0.1, 3.0), (-2.0, 0.0), (-0.05, 0.02)])

@@ -40,6 +40,12 @@ frequency needs, so ``u`` is evaluated with our own vectorized scheme:
 On the negative real axis (Y = 0) the value is the limit from Im w > 0, which
 is what the |Y| convention requires.
 
+:class:`ScaledU` is the same scheme for the panel influence coefficients,
+which need u(K Z) on a fixed set of arguments Z at many wavenumbers K: ln Z
+and the lattice angle are computed once, so that no complex logarithm or
+exponential is taken per frequency (numpy's complex log and exp cost 20-50 ns
+a value, several times a whole Taylor step).
+
 May import numpy and scipy only.
 """
 
@@ -56,7 +62,7 @@ EULER_GAMMA = 0.57721566490153286061
 _R_MIN, _R_MAX, _R_RATIO = 0.25, 48.0, 1.05
 _N_ANG = 41
 _N_TAYLOR = 9
-_N_SERIES = 14
+_N_SERIES = 12
 _N_ASYMP = 14
 
 
@@ -161,6 +167,107 @@ def u_and_ulog(w):
         # ln w from |w| and arg w already at hand.
         v[mid] = acc + (lr + 1j * th)
     return u, v
+
+
+class ScaledU:
+    """u(K Z) for a fixed set of arguments Z and many wavenumbers K.
+
+    The influence coefficients need u at w = K Z for the same geometric
+    arguments Z = zeta + i |Y| at every frequency.  Everything that does not
+    depend on K is computed here once: |Z|, ln Z (so that ln w = ln K + ln Z
+    needs no complex logarithm per frequency, the single most expensive
+    operation of :func:`u_and_ulog`) and the angular index of the Taylor
+    lattice (arg w = arg Z).  The scheme, its regions and its accuracy are
+    those of :func:`u_and_ulog`.
+
+    Parameters
+    ----------
+    Z : (N,) complex, m
+        Arguments with Re Z <= 0 and Im Z >= 0 (the sign of Im Z is dropped).
+    """
+
+    def __init__(self, Z):
+        Z = np.asarray(Z, dtype=complex).ravel()
+        self.Z = Z.real + 1j * np.abs(Z.imag)
+        self.N = self.Z.size
+        self.absZ = np.abs(self.Z)
+        self.zero = np.flatnonzero(self.absZ == 0)
+        with np.errstate(divide="ignore"):
+            logabs = np.log(self.absZ)
+        self.logabs = logabs
+        arg = np.arctan2(self.Z.imag, self.Z.real)
+        self.lnZ = logabs + 1j * arg
+        # ln Z with 0 where Z = 0 (see __call__).
+        self.lnZ0 = np.where(self.absZ == 0, 0.0, self.lnZ)
+        self.iang = np.clip(np.rint((arg - 0.5 * np.pi) * _ANG_SCALE).astype(np.intp), 0, _N_ANG - 1)
+
+    def __call__(self, K, E=None):
+        """u(K Z), with the regular part at Z = 0.
+
+        Parameters
+        ----------
+        K : (n_k,) float, 1/m (> 0)
+        E : (n_k, N) complex, optional
+            exp(K Z) if already at hand (the series region needs it).
+
+        Returns
+        -------
+        U : (n_k, N) complex
+            u(K Z) where Z != 0.  Where Z = 0 (u is infinite there) it holds
+            v(0) - ln K = -gamma - ln K instead, so that U + :attr:`lnZ0` is
+            v(K Z) - ln K = u(K Z) + ln Z everywhere (v of :func:`u_and_ulog`).
+        """
+        K = np.atleast_1d(np.asarray(K, dtype=float))
+        nk, N = K.size, self.N
+        logK = np.log(K)
+        r = (K[:, None] * self.absZ[None, :]).ravel()
+        w = (K[:, None] * self.Z[None, :]).ravel()
+        U = np.empty(nk * N, dtype=complex)
+        small = np.flatnonzero(r < _R_MIN)
+        large = np.flatnonzero(r > _R_MAX)
+        mid = np.flatnonzero((r >= _R_MIN) & (r <= _R_MAX))
+        if small.size:
+            ws = w[small]
+            ew = np.exp(ws) if E is None else E.reshape(-1)[small]
+            lnw = (logK[:, None] + self.lnZ[None, :]).reshape(-1)[small]
+            if self.zero.size:  # placeholders: the values at Z = 0 are set below
+                lnw = np.where(ws == 0, 0.0, lnw)
+            acc = np.full(ws.shape, _SERIES_COEF[-1], dtype=complex)
+            for c in _SERIES_COEF[-2::-1]:
+                acc *= ws
+                acc += c
+            acc *= ws
+            acc += EULER_GAMMA
+            acc += lnw
+            acc *= ew
+            U[small] = -acc
+        if mid.size:
+            wm = w[mid]
+            lr = np.log(r[mid])
+            ir = np.rint((lr - _LOG_RMIN) * _INV_LOG_RATIO).astype(np.intp)
+            np.clip(ir, 0, _N_RAD - 1, out=ir)
+            idx = ir * _N_ANG
+            idx += np.broadcast_to(self.iang, (nk, N)).reshape(-1)[mid]
+            dw = wm - _W0[idx]
+            acc = _COEF_T[-1][idx]
+            tmp = np.empty_like(acc)
+            for n in range(_N_TAYLOR - 2, -1, -1):
+                acc *= dw
+                np.take(_COEF_T[n], idx, out=tmp)
+                acc += tmp
+            U[mid] = acc
+        if large.size:
+            inv = 1.0 / w[large]
+            acc = np.full(inv.shape, _ASYMP_COEF[-1], dtype=complex)
+            for c in _ASYMP_COEF[-2::-1]:
+                acc *= inv
+                acc += c
+            acc *= inv
+            U[large] = acc
+        U = U.reshape(nk, N)
+        if self.zero.size:
+            U[:, self.zero] = (-EULER_GAMMA - logK)[:, None]
+        return U
 
 
 def u_function(w):

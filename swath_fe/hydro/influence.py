@@ -13,6 +13,11 @@ form along the source panel:
   per (field point, panel vertex) gives both the potential and its gradient,
   exactly, including the logarithmic behaviour near the waterline.
 
+Per frequency the work is a few elementwise passes over the (field point,
+vertex) pairs; everything frequency independent (the arguments Z and their
+logarithms, panel direction factors, the split points) is prepared once per
+geometry in :class:`WaveInfluence`.
+
 May import numpy and the hydro modules :mod:`.green` and :mod:`.section` only.
 """
 
@@ -20,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .green import u_and_ulog
+from .green import ScaledU
 from .section import PanelSet
 
 
@@ -188,6 +193,13 @@ class WaveInfluence:
     then costs one u-evaluation per (field point, panel vertex) pair plus one
     per pair whose panel straddles the field point's y.
 
+    What does not depend on the frequency is done here once: the arguments
+    Z, their logarithms and Taylor-lattice angles (:class:`.green.ScaledU`),
+    the direction factors of each panel end.  Per frequency, exp(K Z) is
+    separable, exp(K (z + eta)) exp(+-i K (y - xi)) with the sign of y - xi,
+    so it costs one exponential per field point and per vertex and an outer
+    product instead of a complex exponential per pair.
+
     Parameters
     ----------
     field : (m, 2) float, m
@@ -213,11 +225,16 @@ class WaveInfluence:
         _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
         inv = inv.ravel()
         self.verts = verts[first]
+        nv = self.verts.shape[0]
         self.ia = inv[: src.n]
         self.ib = inv[src.n :]
         tan = src.tangents
         Yv = field[:, 0:1] - self.verts[None, :, 0]
         self.Zv = (field[:, 1:2] + self.verts[None, :, 1]) + 1j * np.abs(Yv)
+        # exp(K Z) = exp(K (z + i y)) exp(K (eta - i xi)), conjugated where y < xi.
+        self._pf = field[:, 1] + 1j * field[:, 0]
+        self._qv = self.verts[:, 1] - 1j * self.verts[:, 0]
+        self._neg = Yv < 0
         Ya, Yb = Yv[:, self.ia], Yv[:, self.ib]
         sa = np.sign(Ya)
         sb = np.sign(Yb)
@@ -226,47 +243,67 @@ class WaveInfluence:
         sa = np.where(sa == 0, 1.0, sa)
         sb = np.where(sb == 0, 1.0, sb)
         # 1/d for each side: d = dZ/ds = t_eta - i sigma t_xi (|d| = 1).
-        self.ca = 1.0 / (tan[None, :, 1] - 1j * sa * tan[None, :, 0])
-        self.cb = 1.0 / (tan[None, :, 1] - 1j * sb * tan[None, :, 0])
+        ca = 1.0 / (tan[None, :, 1] - 1j * sa * tan[None, :, 0])
+        cb = 1.0 / (tan[None, :, 1] - 1j * sb * tan[None, :, 0])
+        self.cb = cb
         if self.mg:
             nrm = field_normals
             # d/dn_P Re H(Z) = Re[(n_z + i sigma n_y) H'(Z)].
-            self.ga = (nrm[:, 1:2] + 1j * sa[: self.mg] * nrm[:, 0:1]) * self.ca[: self.mg]
-            self.gb = (nrm[:, 1:2] + 1j * sb[: self.mg] * nrm[:, 0:1]) * self.cb[: self.mg]
+            ga = (nrm[:, 1:2] + 1j * sa[: self.mg] * nrm[:, 0:1]) * ca[: self.mg]
+            self.gb = (nrm[:, 1:2] + 1j * sb[: self.mg] * nrm[:, 0:1]) * cb[: self.mg]
         if self.nk:
             nq = src.normals[: self.nk]
             k = slice(0, self.nk)
             # d/dn_q Re H(Z) = Re[(n_eta - i sigma n_xi) H'(Z)].
-            self.ka = (nq[None, :, 1] - 1j * sa[:, k] * nq[None, :, 0]) * self.ca[:, k]
-            self.kb = (nq[None, :, 1] - 1j * sb[:, k] * nq[None, :, 0]) * self.cb[:, k]
+            ka = (nq[None, :, 1] - 1j * sa[:, k] * nq[None, :, 0]) * ca[:, k]
+            self.kb = (nq[None, :, 1] - 1j * sb[:, k] * nq[None, :, 0]) * cb[:, k]
+        # Pairs whose panel straddles y = y_P: the factors differ between the
+        # panel's ends.  The dense part uses the b-end factor for the whole
+        # panel, (F_b - F_a) c_b; the split pairs add (F_a - F_s)(c_b - c_a)
+        # with F_s the antiderivative at the split point.
         split = sa != sb
-        self.split_idx = np.nonzero(split)
-        i, j = self.split_idx
+        i, j = np.nonzero(split)
+        self.split_idx = (i, j)
+        self._split_a = i * nv + self.ia[j]  # flat (field, vertex) index of the a-end
         frac = Ya[i, j] / (Ya[i, j] - Yb[i, j])
         eta_s = src.start[j, 1] + frac * (src.end[j, 1] - src.start[j, 1])
         self.Zs = (field[i, 1] + eta_s) + 0j
-        self.dc_s = self.ca[i, j] - self.cb[i, j]
+        # One u-evaluation pass for the vertices and the split points.
+        self._u = ScaledU(np.concatenate([self.Zv.ravel(), self.Zs]))
+        # Flat (field, vertex) indices of each pair's panel ends.
+        rows = np.arange(self.m)[:, None] * nv
+        self._fa = rows + self.ia[None, :]
+        self._fb = rows + self.ib[None, :]
+        # The potential needs V = u + ln Z = U + lnZ0 (ScaledU): the ln Z part
+        # of its panel differences is frequency independent.
+        lnZ0 = self._u.lnZ0
+        self._dlnz = ((lnZ0[self._fb] - lnZ0[self._fa]) * cb).real
+        self._dlnz_s = lnZ0[self._split_a] - lnZ0[self.m * nv:]
+        self.dc_s = cb[i, j] - ca[i, j]
         gmask = i < self.mg
         self._gmask = gmask
         self.split_g = (i[gmask], j[gmask])
         if self.mg:
-            self.dg_s = self.ga[i[gmask], j[gmask]] - self.gb[i[gmask], j[gmask]]
+            self.dg_s = self.gb[i[gmask], j[gmask]] - ga[i[gmask], j[gmask]]
         kmask = j < self.nk
         self._kmask = kmask
         self.split_k = (i[kmask], j[kmask])
         if self.nk:
-            self.dk_s = self.ka[i[kmask], j[kmask]] - self.kb[i[kmask], j[kmask]]
-        # The derivative kernels need u at vertices of rows/columns where the
-        # argument can vanish only for free-surface lid pairs, which never
-        # need them; compute H just for the vertices of the needed columns.
-        self.kverts = np.unique(np.concatenate([self.ia[: self.nk], self.ib[: self.nk]])) if self.nk else None
+            self.dk_s = self.kb[i[kmask], j[kmask]] - ka[i[kmask], j[kmask]]
+
+    def _exp(self, K):
+        """(n_k, m, n_verts) complex: exp(K Z) at every (field point, vertex)."""
+        Kc = K[:, None]
+        E = np.exp(Kc * self._pf)[:, :, None] * np.exp(Kc * self._qv)[:, None, :]
+        np.negative(E.imag, where=self._neg[None], out=E.imag)
+        return E
 
     def evaluate(self, K):
         """Wave parts of the influence matrices at wavenumber(s) K (1/m).
 
         Several wavenumbers are evaluated in one pass (a leading axis), which
         amortizes numpy's per-call overhead over the small matrices of strip
-        sections; :meth:`evaluate_chunks` bounds the memory.
+        sections; :meth:`chunk_size` bounds the memory.
 
         Parameters
         ----------
@@ -283,52 +320,68 @@ class WaveInfluence:
         """
         scalar = np.ndim(K) == 0
         Kb = np.atleast_1d(np.asarray(K, dtype=float))
-        Kc = Kb[:, None, None]
-        logK = np.log(Kc)
-        w = Kc * self.Zv[None]
-        u, v = u_and_ulog(w)
-        ew = np.exp(w)
-        # Antiderivatives (potential) and functions (gradient), at vertices.
-        Ir = (-2.0 * (v - logK) - 2j * np.pi * ew) / Kc
-        Ii = (-2.0 * np.pi / Kc) * ew
-        ia, ib = self.ia, self.ib
-        S = np.real(Ir[..., ib] * self.cb - Ir[..., ia] * self.ca) + 1j * np.real(Ii[..., ib] * self.cb - Ii[..., ia] * self.ca)
-        D = Kd = None
-        mg, nk = self.mg, self.nk
-        if mg:
-            Hr = -2.0 * u[:, :mg] - 2j * np.pi * ew[:, :mg]
-            Hi = -2.0 * np.pi * ew[:, :mg]
-            D = np.real(Hr[..., ib] * self.gb - Hr[..., ia] * self.ga) + 1j * np.real(Hi[..., ib] * self.gb - Hi[..., ia] * self.ga)
-        if nk:
-            ka, kb = ia[:nk], ib[:nk]
-            Hr = -2.0 * u[..., self.kverts] - 2j * np.pi * ew[..., self.kverts]
-            Hi = -2.0 * np.pi * ew[..., self.kverts]
-            pos = np.searchsorted(self.kverts, np.arange(self.verts.shape[0]))
-            ka_, kb_ = pos[ka], pos[kb]
-            Kd = (np.real(Hr[..., kb_] * self.kb - Hr[..., ka_] * self.ka)
-                  + 1j * np.real(Hi[..., kb_] * self.kb - Hi[..., ka_] * self.ka))
-        if self.Zs.size:
-            ws = Kc[:, :, 0] * self.Zs[None]
-            us, vs = u_and_ulog(ws)
-            es = np.exp(ws)
-            Irs = (-2.0 * (vs - logK[:, :, 0]) - 2j * np.pi * es) / Kc[:, :, 0]
-            Iis = (-2.0 * np.pi / Kc[:, :, 0]) * es
-            i, j = self.split_idx
-            S[:, i, j] += np.real(Irs * self.dc_s) + 1j * np.real(Iis * self.dc_s)
-            # Derivative kernels at the split points: Hr, Hi times the
-            # jump of the direction factors across the split.
-            for M_, mask, (ii, jj), jump in ((D, self._gmask, self.split_g, getattr(self, "dg_s", None)),
-                                             (Kd, self._kmask, self.split_k, getattr(self, "dk_s", None))):
-                if M_ is None or not mask.any():
-                    continue
-                Hrs = -2.0 * us[:, mask] - 2j * np.pi * es[:, mask]
-                His = -2.0 * np.pi * es[:, mask]
-                M_[:, ii, jj] += np.real(Hrs * jump) + 1j * np.real(His * jump)
+        step = self.chunk_size()
+        if Kb.size <= step:
+            S, D, Kd = self._evaluate(Kb)
+        else:
+            # Sub-batches small enough for the temporaries to stay in cache
+            # (larger batches are several times slower per element).
+            S, D, Kd = self._evaluate(Kb[:step])
+            out = [(np.empty((Kb.size,) + a.shape[1:], dtype=a.dtype) if a is not None else None) for a in (S, D, Kd)]
+            for o, a in zip(out, (S, D, Kd)):
+                if o is not None:
+                    o[:step] = a
+            for a in range(step, Kb.size, step):
+                for o, x in zip(out, self._evaluate(Kb[a:a + step])):
+                    if o is not None:
+                        o[a:a + step] = x
+            S, D, Kd = out
         if scalar:
             return S[0], (None if D is None else D[0]), (None if Kd is None else Kd[0])
         return S, D, Kd
 
-    def chunk_size(self, max_elements: int = 20_000) -> int:
+    def _evaluate(self, Kb):
+        nK = Kb.size
+        Kc = Kb[:, None, None]
+        E = self._exp(Kb)
+        nz = self.m * self.verts.shape[0]
+        Ef = E.reshape(nK, nz)
+        Es = np.exp(Kb[:, None] * self.Zs.real)
+        U = self._u(Kb, E=np.concatenate([Ef, Es], axis=1))
+        # Potential: the antiderivatives of Hr/K and Hi/K are
+        # (-2 V - 2 pi i E) / K and -2 pi E / K (V = u + ln Z), so with the
+        # direction factor c of the panel (see __init__)
+        # S = -2/K Re[(V_b - V_a) c] - (2 pi i / K) (E_b - E_a) c.
+        dE = np.take(Ef, self._fb, axis=1)
+        dE -= np.take(Ef, self._fa, axis=1)
+        dU = np.take(U, self._fb, axis=1)
+        dU -= np.take(U, self._fa, axis=1)
+        S = (dE * self.cb) * (-2j * np.pi / Kc)
+        S += (-2.0 / Kc) * ((dU * self.cb).real + self._dlnz)
+        # Derivatives: Hr = -2 U - 2 pi i E and Hi = -2 pi E themselves,
+        # Re[Hr f] + i Re[Hi f] = -2 Re[U f] - 2 pi i E f.
+        D = Kd = None
+        mg, nk = self.mg, self.nk
+        if mg:
+            D = (-2.0 * (dU[:, :mg, :] * self.gb).real) - 2j * np.pi * (dE[:, :mg, :] * self.gb)
+        if nk:
+            Kd = (-2.0 * (dU[:, :, :nk] * self.kb).real) - 2j * np.pi * (dE[:, :, :nk] * self.kb)
+        if self.Zs.size:
+            i, j = self.split_idx
+            Us = U[:, nz:]
+            Ea = Ef[:, self._split_a]
+            dUs = U[:, self._split_a] - Us
+            dEs = Ea - Es
+            S[:, i, j] += (-2.0 / Kb[:, None]) * ((dUs + self._dlnz_s) * self.dc_s).real \
+                - (2j * np.pi / Kb[:, None]) * (dEs * self.dc_s)
+            for M_, mask, (ii, jj), jump in ((D, self._gmask, self.split_g, getattr(self, "dg_s", None)),
+                                             (Kd, self._kmask, self.split_k, getattr(self, "dk_s", None))):
+                if M_ is None or not mask.any():
+                    continue
+                M_[:, ii, jj] += -2.0 * (dUs[:, mask] * jump).real - 2j * np.pi * (dEs[:, mask] * jump)
+        return S, D, Kd
+
+    def chunk_size(self, max_elements: int = 25_000) -> int:
         """Wavenumbers per :meth:`evaluate` call that keep each batched
         (n_k, m, n) array below ``max_elements`` entries."""
         return max(1, int(max_elements // max(1, self.m * max(self.n, self.verts.shape[0]))))

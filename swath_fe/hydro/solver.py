@@ -250,8 +250,10 @@ class SectionSolution:
         return self.pressure[:, k, :] @ gn
 
 
-def _panel_exp_integral(ps: PanelSet, K: float, sign: float) -> np.ndarray:
-    """(n,) complex: integral over each panel of exp(K eta - i sign K xi) ds."""
+def _panel_exp_integral(ps: PanelSet, K, sign: float) -> np.ndarray:
+    """(n,) complex (or (n_k, n) for an (n_k,) K): integral over each panel
+    of exp(K eta - i sign K xi) ds."""
+    K = np.asarray(K, dtype=float)[..., None]
     a = K * ps.start[:, 1] - 1j * sign * K * ps.start[:, 0]
     b = K * ps.end[:, 1] - 1j * sign * K * ps.end[:, 0]
     L = ps.lengths
@@ -326,17 +328,44 @@ class SectionProblem:
             raise ValueError(f"formulation must be 'potential' or 'source', got {formulation!r}")
         self.field = field
 
+    def chunk_size(self, max_elements: int = 60_000) -> int:
+        """Wavenumbers per batch that keep the batched (n_k, m, n) influence
+        arrays below ``max_elements`` entries each."""
+        return min(w.chunk_size(max_elements) for w in self.wave)
+
     def influence_many(self, Ks):
         """:meth:`influence` for each wavenumber of ``Ks``, in order (a
         generator; the wave parts are evaluated in batches)."""
         Ks = np.asarray(Ks, dtype=float)
-        step = min(w.chunk_size() for w in self.wave)
+        step = self.chunk_size()
         for a in range(0, Ks.size, step):
-            chunk = Ks[a:a + step]
-            evals = [w.evaluate(chunk) for w in self.wave]
-            for t, K in enumerate(chunk):
-                pre = [(S[t], None if D is None else D[t], None if Kd is None else Kd[t]) for S, D, Kd in evals]
-                yield self.influence(K, pre=pre)
+            mats = self.influence_batch(Ks[a:a + step])
+            for t in range(min(step, Ks.size - a)):
+                yield [(S[t], X[t]) for S, X in mats]
+
+    def influence_batch(self, Ks):
+        """:meth:`influence` at several wavenumbers at once: the same list
+        with arrays of a leading (n_k,) axis."""
+        Ks = np.atleast_1d(np.asarray(Ks, dtype=float))
+        nb = self.nb
+        out = []
+        for w_inf, rank in zip(self.wave, [self.rank] + ([self.mrank] if self.mirror else [])):
+            S, D, Kd = w_inf.evaluate(Ks)
+            S[:, :nb, :nb] += rank[0]
+            if self.formulation == "source":
+                D[:, :, :nb] += rank[1]
+                out.append((S, D))
+            else:
+                Kd[:, :nb, :nb] += rank[2]
+                out.append((S, Kd))
+        if not self.mirror:
+            return out
+        (Sd, Xd), (Sm, Xm) = out
+        Sd_minus = Sd - Sm
+        Xd_minus = Xd - Xm
+        Sd += Sm
+        Xd += Xm
+        return [(Sd, Xd), (Sd_minus, Xd_minus)]
 
     def influence(self, K: float, pre=None):
         """Influence matrices for each symmetry class at wavenumber K.
@@ -347,10 +376,12 @@ class SectionProblem:
         K (m, nb) for the potential formulation.  ``pre``: the wave parts
         already evaluated at K (one (S, D, Kd) per WaveInfluence).
         """
+        if pre is None:
+            return [(S[0], X[0]) for S, X in self.influence_batch(np.array([float(K)]))]
         nb = self.nb
         out = []
-        for k, (w_inf, rank) in enumerate(zip(self.wave, [self.rank] + ([self.mrank] if self.mirror else []))):
-            S, D, Kd = w_inf.evaluate(K) if pre is None else pre[k]
+        for k, rank in enumerate([self.rank] + ([self.mrank] if self.mirror else [])):
+            S, D, Kd = pre[k]
             S[:nb, :nb] += rank[0]
             if self.formulation == "source":
                 D[:, :nb] += rank[1]
@@ -363,57 +394,68 @@ class SectionProblem:
         (Sd, Xd), (Sm, Xm) = out
         return [(Sd + Sm, Xd + Xm), (Sd - Sm, Xd - Xm)]
 
-    def assemble(self, mats, K: float) -> np.ndarray:
-        """Square system matrix of one symmetry class at wavenumber K."""
+    @staticmethod
+    def _k(K, S, extra: int = 2):
+        """K as an array broadcasting against the leading axes of S."""
+        return np.asarray(K, dtype=float).reshape(S.shape[:-2] + (1,) * extra)
+
+    def assemble(self, mats, K) -> np.ndarray:
+        """Square system matrix of one symmetry class at wavenumber K (or
+        (n_k,) matrices for batched ``mats`` and an (n_k,) K)."""
         S, X = mats
         nb, nl, ng = self.nb, self.nl, self.ng
-        eps_k = 1j * self.gap_damping * K
+        Kx = self._k(K, S)
+        eps_k = 1j * self.gap_damping * Kx
         n = nb + nl + ng
+        lead = S.shape[:-2]
+        A = np.empty(lead + (n, n), dtype=complex)
         if self.formulation == "source":
-            A = np.empty((n, n), dtype=complex)
-            A[:nb] = X
+            A[..., :nb, :] = X
             if nl:
                 # Interior lid: phi_z = 0 from below.  A surface source layer
                 # gives phi_z - K phi = -2 pi sigma there, so 2 pi sigma - K phi
                 # = 0.  (phi = 0 would clash with the body's potential at the
                 # waterline corners; the interior problem phi = 0 on the body,
                 # phi_z = 0 on the lid has only the trivial solution.)
-                rows = slice(nb, nb + nl)
-                A[rows] = -K * S[rows]
-                A[rows, rows] += 2 * np.pi * np.eye(nl)
+                d = np.arange(nb, nb + nl)
+                A[..., nb:nb + nl, :] = -Kx * S[..., nb:nb + nl, :]
+                A[..., d, d] += 2 * np.pi
             if ng:
                 # Gap lid: phi_z = K (1 + i eps) phi on the total potential:
                 # 2 pi sigma + i eps K phi = -i eps K phi_I.
                 rows = self.gap_rows
-                A[rows] = eps_k * S[rows]
-                A[rows, rows] += 2 * np.pi * np.eye(ng)
+                d = np.arange(rows.start, rows.stop)
+                A[..., rows, :] = eps_k * S[..., rows, :]
+                A[..., d, d] += 2 * np.pi
             return A
         # Potential formulation; unknowns [phi_body, phi_gap, sigma_lid].
-        A = np.empty((n, n), dtype=complex)
-        A[:, :nb] = -X
-        A[np.arange(nb), np.arange(nb)] += np.pi
+        np.negative(X, out=A[..., :, :nb])
+        d = np.arange(nb)
+        A[..., d, d] += np.pi
         g = slice(nb, nb + ng)
-        A[:, g] = eps_k * S[:, g]
-        A[np.arange(nb, nb + ng), np.arange(nb, nb + ng)] += 2 * np.pi
-        A[:, nb + ng :] = -S[:, nb + ng :]
+        np.multiply(eps_k, S[..., :, g], out=A[..., :, g])
+        d = np.arange(nb, nb + ng)
+        A[..., d, d] += 2 * np.pi
+        np.negative(S[..., :, nb + ng :], out=A[..., :, nb + ng :])
         return A
 
-    def rhs(self, mats, K: float, v_body, phiI_gap) -> np.ndarray:
+    def rhs(self, mats, K, v_body, phiI_gap) -> np.ndarray:
         """Right-hand sides (n, ncol) for body normal velocities v_body
-        (nb, ncol) and incident potentials at the gap points (ng, ncol)."""
+        (nb, ncol) and incident potentials at the gap points (ng, ncol)
+        (each with the leading (n_k,) axis of batched ``mats``)."""
         S, _ = mats
         nb, nl, ng = self.nb, self.nl, self.ng
-        eps_k = 1j * self.gap_damping * K
-        ncol = v_body.shape[1]
+        eps_k = 1j * self.gap_damping * self._k(K, S)
+        ncol = v_body.shape[-1]
         if self.formulation == "source":
-            R = np.zeros((nb + nl + ng, ncol), dtype=complex)
-            R[:nb] = v_body
+            R = np.zeros(S.shape[:-2] + (nb + nl + ng, ncol), dtype=complex)
+            R[..., :nb, :] = v_body
             if ng:
-                R[self.gap_rows] = -eps_k * phiI_gap
+                R[..., self.gap_rows, :] = -eps_k * phiI_gap
             return R
-        R = -(S[:, :nb] @ v_body)
+        R = -(S[..., :, :nb] @ v_body)
         if ng:
-            R -= eps_k * (S[:, nb : nb + ng] @ phiI_gap)
+            R -= eps_k * (S[..., :, nb : nb + ng] @ phiI_gap)
         return R
 
     def solve_class(self, mats, K, sign, v_body, phiI_gap, E, Em):
@@ -421,7 +463,9 @@ class SectionProblem:
 
         Parameters
         ----------
-        mats : (S, D_or_K) of :meth:`influence`
+        mats : (S, D_or_K) of :meth:`influence` (or :meth:`influence_batch`:
+            then every array below and the results carry its leading (n_k,)
+            axis, and K is (n_k,))
         K : float, 1/m
         sign : +1 (even or unmirrored) or -1 (odd); mirror images carry sign.
         v_body : (nb, ncol) complex
@@ -441,7 +485,7 @@ class SectionProblem:
         S, _ = mats
         x = np.linalg.solve(self.assemble(mats, K), self.rhs(mats, K, v_body, phiI_gap))
         if self.formulation == "source":
-            phi = S[: self.nb] @ x
+            phi = S[..., : self.nb, :] @ x
             C = -2j * np.pi * (E @ x)
             if Em is not None:
                 C = C + sign * (-2j * np.pi) * (Em @ x)
@@ -449,20 +493,22 @@ class SectionProblem:
         C = self._far_field(E, x, v_body, phiI_gap, K, self.src)
         if Em is not None:
             C = C + sign * self._far_field(Em, x, v_body, phiI_gap, K, self.msrc)
-        return x[: self.nb], C
+        return x[..., : self.nb, :], C
 
     def _far_field(self, E, x, v_body, phiI_gap, K, src):
         """C = (1/2 pi) [int_B (phi dG_far/dn_q - G_far v) + int_i sigma G_far]
         + gap-lid term, with G_far = -2 pi i exp(K z +- i K y) exp(K eta -+ i K xi)."""
         nb, ng = self.nb, self.ng
         nq = src.normals[:nb]
-        out = np.empty((2, x.shape[1]), dtype=complex)
-        for k, sgn in enumerate((1.0, -1.0)):
-            fac = K * (nq[:, 1] - 1j * sgn * nq[:, 0])
-            out[k] = -1j * (E[k, :nb] * fac) @ x[:nb] + 1j * E[k, :nb] @ v_body
-            out[k] -= 1j * E[k, nb + ng :] @ x[nb + ng :]
-            if ng:
-                out[k] -= self.gap_damping * K * (E[k, nb : nb + ng] @ (x[nb : nb + ng] + phiI_gap))
+        Kx = self._k(K, E)
+        # fac[..., k, :] = K (n_eta - i sgn_k n_xi) for the two directions.
+        sgn = np.array([1.0, -1.0])[:, None]
+        fac = Kx * (nq[None, :, 1] - 1j * sgn * nq[None, :, 0])
+        Eb = E[..., :, :nb]
+        out = -1j * ((Eb * fac) @ x[..., :nb, :]) + 1j * (Eb @ v_body)
+        out -= 1j * (E[..., :, nb + ng :] @ x[..., nb + ng :, :])
+        if ng:
+            out -= self.gap_damping * Kx * (E[..., :, nb : nb + ng] @ (x[..., nb : nb + ng, :] + phiI_gap))
         return out
 
 
@@ -563,53 +609,65 @@ def solve(
     rad_amp = np.zeros((nw, 3, 2), dtype=complex)
     dif_amp = np.zeros((nw, 2), dtype=complex)
 
-    for iw, (om, K, mats) in enumerate(zip(w, K_all, prob.influence_many(K_all))):
-        c = -1j * g / om
-        ekz = np.exp(K * z_h)
-        cosy, siny = np.cos(K * y_h), np.sin(K * y_h)
-        E = np.stack([_panel_exp_integral(prob.src, K, +1.0), _panel_exp_integral(prob.src, K, -1.0)])
+    nh = nb  # half (or whole, unmirrored) body panels
+    step = prob.chunk_size()
+    for a in range(0, nw, step):
+        sl = slice(a, min(a + step, nw))
+        om, K = w[sl], K_all[sl]
+        mats = prob.influence_batch(K)
+        o1, K1 = om[:, None], K[:, None]
+        c = (-1j * g / om)[:, None]
+        ekz = np.exp(K1 * z_h)
+        cosy, siny = np.cos(K1 * y_h), np.sin(K1 * y_h)
+        E = np.stack([_panel_exp_integral(prob.src, K, +1.0), _panel_exp_integral(prob.src, K, -1.0)], axis=1)
         Em = (
-            np.stack([_panel_exp_integral(prob.msrc, K, +1.0), _panel_exp_integral(prob.msrc, K, -1.0)])
+            np.stack([_panel_exp_integral(prob.msrc, K, +1.0), _panel_exp_integral(prob.msrc, K, -1.0)], axis=1)
             if mirror
             else None
         )
-        ekg = np.exp(K * gap_pts[:, 1])
-        gI_e = c * ekg * np.cos(K * gap_pts[:, 0])
-        gI_o = c * ekg * 1j * np.sin(K * gap_pts[:, 0])
-        zero_g = np.zeros(ng, dtype=complex)
+        ekg = np.exp(K1 * gap_pts[:, 1])
+        gI_e = c * ekg * np.cos(K1 * gap_pts[:, 0])
+        gI_o = c * ekg * 1j * np.sin(K1 * gap_pts[:, 0])
+        zero_g = np.zeros((K.size, ng), dtype=complex)
         if not mirror:
             # Columns: sway, heave, roll, diffraction.
-            dI = c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * n2h)
-            V = np.column_stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h, -dI])
-            G = np.column_stack([zero_g, zero_g, zero_g, gI_e + gI_o])
+            dI = c * K1 * ekz * (cosy + 1j * siny) * (n3h + 1j * n2h)
+            V = np.stack([-1j * o1 * n2h, -1j * o1 * n3h, -1j * o1 * n4h, -dI], axis=-1)
+            G = np.stack([zero_g, zero_g, zero_g, gI_e + gI_o], axis=-1)
             ph, C = prob.solve_class(mats[0], K, 1.0, V, G, E, None)
-            phi[iw, 2], phi[iw, 3], phi[iw, 4], phi[iw, 1] = ph.T
-            Cp, Cm = C
+            phi[sl, 2], phi[sl, 3], phi[sl, 4], phi[sl, 1] = np.moveaxis(ph, -1, 0)
+            Cp, Cm = C[:, 0], C[:, 1]
         else:
-            dIe = c * K * ekz * (n3h * cosy - n2h * siny)
-            dIo = c * K * ekz * (1j * n3h * siny + 1j * n2h * cosy)
-            Ve = np.column_stack([-1j * om * n3h, -dIe])
-            Ge = np.column_stack([zero_g, gI_e])
-            Vo = np.column_stack([-1j * om * n2h, -1j * om * n4h, -dIo])
-            Go = np.column_stack([zero_g, zero_g, gI_o])
+            dIe = c * K1 * ekz * (n3h * cosy - n2h * siny)
+            dIo = c * K1 * ekz * (1j * n3h * siny + 1j * n2h * cosy)
+            Ve = np.stack([-1j * o1 * n3h, -dIe], axis=-1)
+            Ge = np.stack([zero_g, gI_e], axis=-1)
+            Vo = np.stack([-1j * o1 * n2h, -1j * o1 * n4h, -dIo], axis=-1)
+            Go = np.stack([zero_g, zero_g, gI_o], axis=-1)
             pe, Ce = prob.solve_class(mats[0], K, 1.0, Ve, Ge, E, Em)
             po, Co = prob.solve_class(mats[1], K, -1.0, Vo, Go, E, Em)
             # Whole section: half panels, then their mirror images.
-            phi[iw, 3] = np.concatenate([pe[:, 0], pe[:, 0]])
-            phi[iw, 2] = np.concatenate([po[:, 0], -po[:, 0]])
-            phi[iw, 4] = np.concatenate([po[:, 1], -po[:, 1]])
-            phi[iw, 1] = np.concatenate([pe[:, 1] + po[:, 2], pe[:, 1] - po[:, 2]])
+            phi[sl, 3, :nh] = pe[:, :, 0]
+            phi[sl, 3, nh:] = pe[:, :, 0]
+            phi[sl, 2, :nh] = po[:, :, 0]
+            phi[sl, 2, nh:] = -po[:, :, 0]
+            phi[sl, 4, :nh] = po[:, :, 1]
+            phi[sl, 4, nh:] = -po[:, :, 1]
+            phi[sl, 1, :nh] = pe[:, :, 1] + po[:, :, 2]
+            phi[sl, 1, nh:] = pe[:, :, 1] - po[:, :, 2]
             # Columns in the order sway, heave, roll, diffraction.
-            Cp = np.array([Co[0, 0], Ce[0, 0], Co[0, 1], Ce[0, 1] + Co[0, 2]])
-            Cm = np.array([Co[1, 0], Ce[1, 0], Co[1, 1], Ce[1, 1] + Co[1, 2]])
+            Cp = np.stack([Co[:, 0, 0], Ce[:, 0, 0], Co[:, 0, 1], Ce[:, 0, 1] + Co[:, 0, 2]], axis=-1)
+            Cm = np.stack([Co[:, 1, 0], Ce[:, 1, 0], Co[:, 1, 1], Ce[:, 1, 1] + Co[:, 1, 2]], axis=-1)
 
-        amp_p = 1j * om / g * Cp
-        amp_m = 1j * om / g * Cm
-        rad_amp[iw, :, 0] = amp_p[:3]
-        rad_amp[iw, :, 1] = amp_m[:3]
-        dif_amp[iw] = (amp_p[3], amp_m[3])
+        amp_p = (1j * om / g)[:, None] * Cp
+        amp_m = (1j * om / g)[:, None] * Cm
+        rad_amp[sl, :, 0] = amp_p[:, :3]
+        rad_amp[sl, :, 1] = amp_m[:, :3]
+        dif_amp[sl, 0] = amp_p[:, 3]
+        dif_amp[sl, 1] = amp_m[:, 3]
         if callback is not None:
-            callback(iw + 1, nw)
+            for iw in range(sl.start, sl.stop):
+                callback(iw + 1, nw)
 
     panels = _full_panels(section, full)
     yF, zF = panels.midpoints.T
