@@ -116,7 +116,7 @@ class AnalysisSettings:
     workers: int | None = None
     cuts: tuple | None = None
     backend: str = "strip"
-    panels_3d: int = 4500
+    panels_3d: int = 3000
     compare: bool = False
     richardson: bool = True
     tolerance: float = 0.02

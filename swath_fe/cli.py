@@ -664,7 +664,7 @@ def _run_3d(args, cfg, analysis, mass):
 
             hy = cfg.section("hydro")
             st = analysis.settings
-            backend = CapytaineBackend(analysis.hull, panels=int(hy.get("panels", 4500)), rho=st.rho, g=st.g,
+            backend = CapytaineBackend(analysis.hull, panels=st.panels_3d, rho=st.rho, g=st.g,
                                        lid=bool(hy.get("lid", True)), method=str(hy.get("method", "direct")))
             return run_compare(analysis, mass, n_frequencies=n, workers=workers, scheduler=client, callback=progress,
                                backend=backend)

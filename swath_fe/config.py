@@ -160,7 +160,7 @@ class Config:
             roll_damping=self.roll_damping(),
         )
         hy = self.data.get("hydro", {})
-        kw.update(backend=str(hy.get("backend", "strip")), panels_3d=int(hy.get("panels", 4500)),
+        kw.update(backend=str(hy.get("backend", "strip")), panels_3d=int(hy.get("panels", 3000)),
                   compare=bool(hy.get("compare", False)))
         kw.update(overrides)
         return AnalysisSettings(**kw)

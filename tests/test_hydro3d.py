@@ -20,7 +20,7 @@ import pytest
 
 from helpers_geometry import PrismaticTwin
 from swath_fe.geometry import Hull
-from swath_fe.hydro3d.mesh import build_panel_mesh
+from swath_fe.hydro3d.mesh import DEFAULT_PANELS, build_panel_mesh
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -59,18 +59,48 @@ def _open_edges(pm):
     return open_, twice
 
 
-def test_panel_mesh_hydrostatics_swath4(swath4_hull, swath4_mesh):
+@pytest.mark.parametrize("panels", [DEFAULT_PANELS, 4500])
+def test_panel_mesh_hydrostatics_swath4(swath4_hull, panels):
     """Volume, waterplane area and centre of buoyancy within 0.5 % of the
-    hull's hydrostatics (CB: of the length in x, of z_B in z)."""
+    hull's hydrostatics (CB: of the length in x, of z_B in z), at the default
+    panels and at 4,500."""
+    mesh = build_panel_mesh(swath4_hull, panels)
     h = swath4_hull.hydrostatics()
-    pm = swath4_mesh.hydrostatics()
+    pm = mesh.hydrostatics()
     length = np.ptp(swath4_hull.wetted_extent)
     assert abs(pm["volume"] / h.volume - 1) < 5e-3
     assert abs(pm["waterplane_area"] / h.waterplane_area - 1) < 5e-3
     assert abs(pm["lcb"] - h.lcb) / length < 5e-3
     assert abs(pm["vcb"] / h.vcb - 1) < 5e-3
     # about the requested size (both demihulls)
-    assert 0.85 * 4500 < 2 * swath4_mesh.n_faces < 1.15 * 4500
+    assert 0.85 * panels < 2 * mesh.n_faces < 1.15 * panels
+
+
+@pytest.mark.slow
+def test_default_panels_converged_on_swath4(swath4_hull):
+    """The default panel count (swath_fe.hydro3d.mesh.DEFAULT_PANELS) is
+    converged for the headline loads: the restrained (incident + diffracted)
+    midpoint M and V2 at lambda / B_overall = 3.5 and 4 (the 3D peak, issue
+    14) within 1 % of the 4,500-panel mesh (measured 0.03-0.45 %,
+    benchmarks/bench_capytaine.py --convergence), and the total M within 2 %."""
+    pytest.importorskip("capytaine")
+    from swath_fe.config import load_config
+    from swath_fe.conventions import frequency_of_wavelength
+    from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
+    from swath_fe.hydro3d.capytaine_backend import CapytaineBackend
+
+    cfg = load_config(ROOT / "examples" / "swath4.toml")
+    hull, settings, mass = cfg.hull(), cfg.settings(workers=1), cfg.mass()
+    w = frequency_of_wavelength(np.array([3.5, 4.0]) * overall_beam(hull), settings.g)
+    got = []
+    for n in (DEFAULT_PANELS, 4500):
+        be = CapytaineBackend(hull, panels=n, rho=settings.rho, g=settings.g)
+        got.append(analyse_3d(hull, settings, mass, w, workers=1, backend=be))
+    for comp in ("M", "V2"):
+        r = [sum(a.loads.by_potential("crossdeck_midpoint", comp)[s] for s in ("incident", "diffracted")) for a in got]
+        assert np.all(np.abs(np.abs(r[0]) / np.abs(r[1]) - 1) < 0.01), (comp, r)
+    t = [np.abs(a.loads.total("crossdeck_midpoint", "M")) for a in got]
+    assert np.all(np.abs(t[0] / t[1] - 1) < 0.02), t
 
 
 def test_panel_mesh_is_closed_below_the_waterline(swath4_mesh):

@@ -35,7 +35,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-DEFAULT_PANELS = 4500
+# Default target face count (both demihulls). Measured on SWATH 4 (4 wavelengths,
+# lambda/B_overall 3.0-6.0, benchmarks/bench_capytaine.py --convergence): 3,084
+# panels against 4,864 change the restrained midpoint M and V2 (incident +
+# diffracted) by 0.03-0.45 %, the total M and V2 by 0.05-1.6 % and the roll RAO
+# by 0.5-0.8 %, converging at about second order in the panel size (2,030
+# panels: about twice those differences).  The strip/3D differences it is
+# there to show are 10-50 %.  It costs 3.9 CPU s per frequency against 9.0 s.
+DEFAULT_PANELS = 3000
 _EPS_REL = 1e-5  # cut offset from the ends and topology changes, in units of L
 _JUNCTION_MIN_TURN = math.radians(20.0)
 

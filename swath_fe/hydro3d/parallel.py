@@ -39,11 +39,11 @@ def _solve_with(backend, omega):
 
 
 def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=None) -> list:
-    """[(pressure (7, n), seconds)] per frequency of ``omega``, in order.
+    """[(pressure (7, n), seconds, cpu_seconds)] per frequency of ``omega``, in order.
 
     Parameters
     ----------
-    backend : object with ``solve_one(omega) -> (pressure, seconds)``
+    backend : object with ``solve_one(omega) -> (pressure, seconds, cpu_seconds)``
     omega : (n,) float, rad/s
     workers : int, optional
         Local processes (spawned, single-threaded BLAS); 1 or None solves in
