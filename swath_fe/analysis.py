@@ -31,6 +31,17 @@ of two panel levels (``n_panels`` and half of it, see
 :mod:`swath_fe.hydro.richardson`); :func:`discretisation_errors` carries the
 levels through the motions and the cut loads, which gives
 ``Analysis.motions.error(mode)`` and ``Analysis.loads.error(cut, component)``.
+
+Any frequency.  :meth:`Analysis.at` answers at frequencies off the grid with
+the same solve (:func:`_solve`, the one path from omega to the section
+solver) and the same downstream steps, cached on the frequencies' exact bits
+and the model; the design waves, the load cases and the pressure mapping
+(:mod:`swath_fe.loadcases`) read it, and :meth:`Analysis.cut_sections` solves
+the mapping's extra sections.
+
+Imports: numpy and the stage modules below it (geometry, hydro, cut_loads,
+mass, motions, model2d, roll_damping, curphey_lee_scales); never loadcases,
+config, pipeline or cli.
 """
 
 from __future__ import annotations
@@ -41,7 +52,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .geometry import KIND_DRY, Hull, station_sections
+from .geometry import KIND_DRY, Hull, contour_girth, girth_panel_count, station_section, station_sections
 from .hydro.resonance import Resonance, find_resonances
 from .hydro.strips import StripSolution, solve_stations
 from .cut_loads import COMPONENTS, Cut, CutLoads, cut_loads
@@ -127,6 +138,84 @@ class AnalysisSettings:
             raise ValueError(f"[hydro] backend = {self.backend!r}: expected 'strip' or 'capytaine'")
 
 
+#: Models :meth:`Analysis.at` answers for: the strip-wise 3D model and the report's 2D model.
+MODELS = ("strip", "2d")
+#: Requested frequencies within this relative distance of grid points are taken from the grid.
+ON_GRID_RTOL = 1e-12
+#: Answers :meth:`Analysis.at` keeps (the oldest is dropped first).
+AT_CACHE_SIZE = 16
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """The analysis at given frequencies (what :meth:`Analysis.at` returns).
+
+    Every array is per unit wave amplitude, in beam seas, with the time
+    convention of theory.md section 1 (``Re[X exp(-i omega t)]``).
+
+    Attributes
+    ----------
+    omega : (n,) float, rad/s
+        The requested frequencies, in the order asked for.
+    model : {'strip', '2d'}
+        Which equations of motion the motions and loads come from.
+    strips : StripSolution
+        The wet stations' section solutions at ``omega``, with the strip
+        model's viscous roll damping (under both models: the 2D model's
+        pressure mapping takes the stations' sections too); e.g.
+        ``strips.solutions[i].pressure`` is (n, 5, n_panels) complex, Pa per m.
+    motions : Motions
+        ``rao`` (n, n_modes) complex, m/m and rad/m; modes (sway, heave,
+        roll, pitch, yaw) for 'strip', (sway, heave, roll) for '2d'.
+    loads : CutLoads
+        ``integrated`` (n_cut, n, 5, 3) complex, N and N m per m of wave
+        amplitude; ``loads.total(cut, component)`` is (n,) complex.
+    on_grid : bool
+        True: every frequency lies on the analysis grid (to
+        :data:`ON_GRID_RTOL`) and the stored solutions were taken; False:
+        the stations were solved at ``omega`` exactly, with the analysis'
+        panels, settings and mass model (no interpolation in frequency).
+    """
+
+    omega: np.ndarray
+    model: str
+    strips: StripSolution
+    motions: Motions
+    loads: CutLoads
+    on_grid: bool
+
+
+def check_model(model: str) -> str:
+    """``model`` if it is one of :data:`MODELS`, else ValueError."""
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    return model
+
+
+def _grid_points(grid: np.ndarray, w: np.ndarray):
+    """(indices of the nearest grid points, whether all of w are on the grid)."""
+    idx = np.searchsorted(grid, w).clip(0, grid.size - 1)
+    idx_lo = (idx - 1).clip(0, grid.size - 1)
+    pick = np.where(np.abs(grid[idx_lo] - w) < np.abs(grid[idx] - w), idx_lo, idx)
+    return pick, bool(np.all(np.abs(grid[pick] - w) <= ON_GRID_RTOL * w))
+
+
+def _take_motions(mot: Motions, pick, w) -> Motions:
+    from dataclasses import replace
+
+    return replace(mot, omega=w.copy(), rao=np.asarray(mot.rao)[pick], added_mass=mot.added_mass[pick],
+                   damping=mot.damping[pick], excitation=mot.excitation[pick],
+                   rao_error=None if mot.rao_error is None else mot.rao_error[pick])
+
+
+def _take_loads(L: CutLoads, pick, w) -> CutLoads:
+    from dataclasses import replace
+
+    return replace(L, omega=w.copy(), per_length=L.per_length[:, :, pick], integrated=L.integrated[:, pick],
+                   from_p=L.from_p[:, pick], from_q=L.from_q[:, pick],
+                   integrated_error=None if L.integrated_error is None else L.integrated_error[:, pick])
+
+
 @dataclass(frozen=True)
 class Analysis:
     """Everything one hull's analysis produced (see the module docstring).
@@ -180,6 +269,102 @@ class Analysis:
     roll_linearisation: object = None
     roll_linearisation_2d: object = None
     midship: int = -1
+    # answers of at(), keyed on (model, the frequencies' bytes); not an init
+    # field, so dataclasses.replace() starts an empty one
+    _at_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def at(self, omega, model: str = "strip") -> FrequencyResponse:
+        """The section solutions, motions and cut loads at any frequencies.
+
+        On the grid the stored solutions are taken; at any other frequency
+        the wet stations are solved exactly (the analysis' sections, panels,
+        rho, g, gap damping and Richardson levels, through the same solver
+        path as :func:`analyse`), then the same downstream steps: the viscous
+        roll damping linearised at its reference amplitude, the strip model's
+        (or the report's 2D model's) motions and the cut loads.  Answers are
+        cached on the exact bits of ``omega`` and the model, so a frequency
+        asked for twice (a design wave and its load cases) is solved once.
+
+        Parameters
+        ----------
+        omega : float or (n,) float, rad/s
+            Finite, > 0.
+        model : {'strip', '2d'}
+
+        Returns
+        -------
+        FrequencyResponse
+            Shared by equal requests: do not modify its arrays.
+        """
+        check_model(model)
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+        key = (model, w.tobytes())
+        hit = self._at_cache.get(key)
+        if hit is not None:
+            return hit
+        pick, on_grid = _grid_points(np.asarray(self.omega, dtype=float), w)
+        if on_grid:
+            mot = self.motions if model == "strip" else self.motions_2d
+            loads = self.loads if model == "strip" else self.loads_2d
+            out = FrequencyResponse(w.copy(), model, self.strips.take(pick), _take_motions(mot, pick, w),
+                                    _take_loads(loads, pick, w), True)
+        else:
+            st, hydro, ship = self.settings, self.hydrostatics, self.mass
+            LOG.info("re-solving %d stations at %d frequencies off the analysis grid", len(self.stations), w.size)
+            undamped = _solve(self.stations, _sections(self.stations, st.n_panels), w, st, None)
+            # the same models as the analysis: viscous roll damping linearised
+            # at the reference amplitude (per frequency, so on- and off-grid
+            # agree), and the 2D model's midship section with the ship's mass
+            # and restoring
+            if model == "strip":
+                damped, mot, loads = _strip_response(undamped, ship, st, hydro)
+            else:
+                mid = self.midship if self.midship is not None and self.midship >= 0 else self.representative
+                mot, loads, _, _ = model_2d(self.stations, undamped, ship, hydro, mid, st)
+                damped, _, _ = damp_strip(undamped, ship, st.roll_damping, volume_zb=hydro.volume * hydro.vcb)
+            out = FrequencyResponse(w.copy(), model, damped, mot, loads, False)
+        while self._at_cache and len(self._at_cache) >= AT_CACHE_SIZE:
+            self._at_cache.pop(next(iter(self._at_cache)))
+        self._at_cache[key] = out
+        return out
+
+    def cut_sections(self, xs, omega):
+        """Sections of the hull cut at positions ``xs`` other than the
+        stations, solved at ``omega``: the pressure mapping's extra sections
+        where a target mesh lies far from every station contour.
+
+        The panels follow the stations' rule (``n_panels`` on the largest
+        station girth, proportionally fewer on smaller sections); the solve
+        is the analysis' own (rho, g, gap damping, Richardson levels), in
+        this process.  Dry cuts are skipped.
+
+        Parameters
+        ----------
+        xs : (k,) float, m, inside ``hull.wetted_extent``
+        omega : (n,) float, rad/s
+
+        Returns
+        -------
+        (x, strips): x (m,) float, m, the wet cuts' positions; strips the
+        StripSolution of those cuts (widths 0), or None when every cut is dry.
+        """
+        cuts, kept = [], []
+        for xv in np.asarray(xs, dtype=float).reshape(-1):
+            station = self.hull.section_at(float(xv))
+            if station.kind == KIND_DRY or not station.contours:
+                continue
+            cuts.append(station)
+            kept.append(float(xv))
+        x = np.array(kept)
+        if not cuts:
+            return x, None
+        gmax = max(contour_girth(s.contours) for s in self.stations)
+        n_panels = self.settings.n_panels
+        sections = [station_section(c, n_panels=girth_panel_count(contour_girth(c.contours), gmax, n_panels))
+                    for c in cuts]
+        return x, _solve(cuts, sections, np.asarray(omega, dtype=float), self.settings, None, workers=1)
 
     def section_model(self, index: int | None = None):
         """One station's own 2D equations (its own waterline and mass, the
@@ -274,12 +459,26 @@ def _sections(stations, n_panels):
     return station_sections(stations, n_panels)
 
 
-def _solve(stations, sections, omega, settings, callback):
+def _solve(stations, sections, omega, settings, callback, *, workers=None):
+    """The one path from frequencies to the section solver (and its Green
+    function): every solve of the analysis, of :meth:`Analysis.at` and of
+    :meth:`Analysis.cut_sections` comes here.  ``workers`` overrides
+    ``settings.workers``."""
     x = np.array([s.x for s in stations])
     dx = np.array([s.dx for s in stations])
-    return solve_stations(sections, x, dx, omega, workers=settings.workers, callback=callback,
-                          rho=settings.rho, g=settings.g, gap_damping=settings.gap_damping,
+    return solve_stations(sections, x, dx, omega, workers=settings.workers if workers is None else workers,
+                          callback=callback, rho=settings.rho, g=settings.g, gap_damping=settings.gap_damping,
                           richardson=settings.richardson)
+
+
+def _strip_response(strips, ship, settings, hydro):
+    """The strip model downstream of the section solutions: the viscous roll
+    damping (linearised at its reference amplitude), the motions and the cut
+    loads.  Returns (damped StripSolution, Motions, CutLoads)."""
+    damped, mot, _ = damp_strip(strips, ship, settings.roll_damping, volume_zb=hydro.volume * hydro.vcb)
+    loads = cut_loads(damped.solutions, ship.sections, mot, x=np.asarray(strips.x), dx=np.asarray(strips.dx),
+                      cuts=settings.cuts)
+    return damped, mot, loads
 
 
 def _downstream(stations, strips, settings, mass_cfg, hydro, source):
@@ -288,8 +487,7 @@ def _downstream(stations, strips, settings, mass_cfg, hydro, source):
     layouts = [section_layout(st.contours, st.area, st.mirror) for st in stations]
     ship = build_ship_mass(layouts, x, dx, mass_cfg, displacement=hydro.displacement, x_b=hydro.lcb,
                            h=settings.neutral_axis_height, rho=settings.rho, source=source)
-    damped, mot, _ = damp_strip(strips, ship, settings.roll_damping, volume_zb=hydro.volume * hydro.vcb)
-    loads = cut_loads(damped.solutions, ship.sections, mot, x=x, dx=dx, cuts=settings.cuts)
+    _, mot, loads = _strip_response(strips, ship, settings, hydro)
     return ship, mot, loads
 
 

@@ -140,6 +140,36 @@ def test_off_grid_frequencies_are_resolved_exactly(analysis):
     assert np.allclose(F_off, F_on, rtol=1e-6)
 
 
+def test_design_frequency_is_solved_once(analysis, mesh, monkeypatch):
+    """The design wave's refined frequency lies off the grid; the design wave
+    and the load cases at that frequency share one solve (Analysis.at caches
+    on the frequency's exact bits and the model)."""
+    import swath_fe.analysis as an
+
+    fresh = dataclasses.replace(analysis)  # same analysis, empty answer cache
+    solved = []
+    real = an.solve_stations
+
+    def counting(sections, x, dx, omega, **kw):
+        solved.append((len(sections), np.array(omega, dtype=float)))
+        return real(sections, x, dx, omega, **kw)
+
+    monkeypatch.setattr(an, "solve_stations", counting)
+    dw = design_wave(fresh, cut="crossdeck_midpoint", component="M", level=5.0e6)
+    assert dw.definition["peak_search"]["parabolic_refinement"]
+    assert not np.any(np.abs(fresh.omega - dw.omega) <= 1e-12 * dw.omega)  # off the grid
+    cs = build_load_cases(fresh, mesh, [dw] + phase_set(omega=dw.omega, amplitude=dw.amplitude, step_deg=90.0,
+                                                        g=9.81, name="p"), model="strip")
+    assert all(c.definition["frequency_source"] == "re-solved" for c in cs.cases)
+    # one solve of the stations at the design frequency (plus, if the mapping
+    # needed them, one of its extra sections)
+    stations = [w for n, w in solved if n == len(fresh.stations)]
+    assert len(stations) == 1 and stations[0].tolist() == [dw.omega]
+    assert len(solved) == 1 + bool(cs.metadata["mapping_sections"]["x"])
+    assert fresh.at([dw.omega]) is fresh.at(np.array([dw.omega]))
+    assert fresh.at([dw.omega], model="2d") is not fresh.at([dw.omega])
+
+
 def test_inertia_loads_rigid_body(analysis):
     pts = np.array([[2.0, 1.0, -3.0]])
     F = inertia_loads(analysis, pts, [10.0], model="strip")

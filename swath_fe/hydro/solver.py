@@ -173,6 +173,20 @@ class SectionSolution:
             kw["richardson_weight"] = np.concatenate([self.richardson_weight, other.richardson_weight])[idx]
         return replace(self, **kw)
 
+    def take(self, indices) -> "SectionSolution":
+        """The same solution at the grid points ``indices`` (an index array
+        into :attr:`omega`, in the order given): every per-frequency array,
+        the panel levels, error estimates and blend weights."""
+        from dataclasses import replace
+
+        idx = np.asarray(indices, dtype=int)
+        kw = {k: np.asarray(getattr(self, k))[idx] for k in self._PER_OMEGA}
+        if self.levels:
+            kw["levels"] = tuple(lv.take(idx) for lv in self.levels)
+            kw["error"] = {k: np.asarray(v)[idx] for k, v in self.error.items()}
+            kw["richardson_weight"] = np.asarray(self.richardson_weight)[idx]
+        return replace(self, **kw)
+
     @property
     def potential(self) -> np.ndarray:
         """(n_omega, 5, n_panels) complex: phi = p / (i w rho), m^2/s per unit amplitude."""

@@ -71,6 +71,18 @@ class StripSolution:
             sols.append(cache[key])
         return replace(self, solutions=tuple(sols), omega=sols[0].omega)
 
+    def take(self, indices) -> "StripSolution":
+        """The same stations at the grid points ``indices`` (an index array
+        into :attr:`omega`); identical sections stay shared."""
+        from dataclasses import replace
+
+        cache = {}
+        for s in self.solutions:
+            if id(s) not in cache:
+                cache[id(s)] = s.take(indices)
+        sols = tuple(cache[id(s)] for s in self.solutions)
+        return replace(self, solutions=sols, omega=sols[0].omega)
+
     @property
     def extrapolated(self) -> bool:
         """The section solutions are Richardson extrapolations of two levels."""

@@ -16,6 +16,10 @@ Every case carries its full, JSON-serializable ``definition`` (type, omega,
 wavelength, amplitude, phase, and for design waves the target response, level, sea
 state, duration and statistics), which the load cases and the exporters' manifest
 keep verbatim.
+
+Imports: numpy and, inside :func:`design_wave`, :mod:`swath_fe.statistics`; no
+sibling module (the transfer functions off the grid come from the analysis itself,
+:meth:`swath_fe.analysis.Analysis.at`).
 """
 
 from __future__ import annotations
@@ -213,15 +217,11 @@ def response_at(analysis, omega, *, cut: str = "crossdeck_midpoint", component: 
                 model: str = "strip") -> np.ndarray:
     """(n,) complex: a cut load's transfer function at any frequencies, exactly.
 
-    The stations are re-solved at ``omega`` with the analysis' settings and mass
-    (:func:`swath_fe.hydro.strips.solve_stations`, then :func:`swath_fe.motions.solve_strip`
-    or :func:`~swath_fe.motions.solve_2d` and :func:`swath_fe.cut_loads.cut_loads`): no
-    interpolation in frequency.
+    The analysis' answer at ``omega`` (:meth:`swath_fe.analysis.Analysis.at`,
+    cached): off the grid the stations are solved at ``omega`` with the
+    analysis' settings and mass model, no interpolation in frequency.
     """
-    from .mapping import frequency_data  # local: mapping imports this module
-
-    fd = frequency_data(analysis, omega, model=model, with_loads=True)
-    return fd.loads.total(cut, component)
+    return analysis.at(omega, model=model).loads.total(cut, component)
 
 
 def _peak(omega: np.ndarray, mag: np.ndarray, allowed: np.ndarray) -> tuple[float, int, bool]:

@@ -33,11 +33,12 @@ section solver, known at the panel collocation points of each station):
 Points above the calm waterline (z > 0) get zero: linear theory has no dynamic
 pressure above the mean wetted surface.
 
-Frequencies: on the analysis grid the stored solutions are used; at any other
-frequency the stations are re-solved (:func:`swath_fe.hydro.strips.solve_stations` with
-the analysis' panels, rho, g and gap damping) and the motions recomputed with the same
-mass model (:func:`swath_fe.motions.solve_strip`, or :func:`~swath_fe.motions.solve_2d` on
-the representative section for the 2D model): exact, no interpolation in frequency.
+Frequencies: the section pressures and motions are the analysis' own answer at the
+requested frequencies (:meth:`swath_fe.analysis.Analysis.at`, cached): the stored
+solutions on the grid, at any other frequency the stations solved exactly with the
+analysis' panels, settings and mass model (no interpolation in frequency).  The extra
+mapping sections (:func:`with_mapping_sections`) are cut and solved by the analysis too
+(:meth:`~swath_fe.analysis.Analysis.cut_sections`): this module never calls the solver.
 
 Inertia (theory.md section 4): a point of mass m carries the d'Alembert force plus the
 dynamic part of gravity in body axes,
@@ -49,6 +50,10 @@ static weight ``m (0, 0, -g)`` and the static buoyancy ``-rho g z`` are excluded
 default (they balance each other for a floating hull and an FE user usually has them
 in a separate still-water case); :func:`build_load_cases` adds both with
 ``include_static=True``.
+
+Imports: numpy/scipy, :mod:`swath_fe.analysis` (public names only: the
+analysis answers at any frequency), and its siblings :mod:`.cases` and
+:mod:`.container` (one way: neither imports this module).
 """
 
 from __future__ import annotations
@@ -61,12 +66,13 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from swath_fe.analysis import check_model
+
 from .cases import WaveCase, as_case_list
 from .container import LoadCase, LoadCaseSet, TargetMesh
 
 LOG = logging.getLogger(__name__)
 
-MODELS = ("strip", "2d")
 #: A target point farther than this fraction of the section size from the nearest
 #: station contour gets a warning (the mesh does not follow the hull).
 DISTANCE_WARN_FRACTION = 0.05
@@ -124,84 +130,29 @@ class FrequencyData:
     g: float
 
 
-def _check_model(model: str) -> str:
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    return model
+def _shared_sols(solutions) -> tuple:
+    """The mapping's view of section solutions; identical sections stay one object."""
+    cache: dict[int, _Sol] = {}
+    for s in solutions:
+        if id(s) not in cache:
+            cache[id(s)] = _Sol(np.asarray(s.pressure), s.panels)
+    return tuple(cache[id(s)] for s in solutions)
 
 
 def frequency_data(analysis, omega=None, *, model: str = "strip", with_loads: bool = False) -> FrequencyData:
     """Section pressures, motions (and cut loads) of ``analysis`` at ``omega``.
 
-    ``omega`` None means the analysis grid.  Frequencies that are all on the grid
-    (to 1e-12 relative) are taken from the stored solutions; otherwise the stations
-    are re-solved at every requested frequency (see the module docstring).
+    ``omega`` None means the analysis grid.  The answer is the analysis' own
+    (:meth:`swath_fe.analysis.Analysis.at`, cached): on the grid the stored
+    solutions, anywhere else the stations solved exactly (see the module docstring).
     """
-    _check_model(model)
+    check_model(model)
     st = analysis.settings
-    grid = np.asarray(analysis.omega, dtype=float)
-    if omega is None:
-        w = grid.copy()
-    else:
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
-        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
-            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
-    idx = np.searchsorted(grid, w).clip(0, grid.size - 1)
-    idx_lo = (idx - 1).clip(0, grid.size - 1)
-    pick = np.where(np.abs(grid[idx_lo] - w) < np.abs(grid[idx] - w), idx_lo, idx)
-    on_grid = np.all(np.abs(grid[pick] - w) <= 1e-12 * w)
-    x = np.asarray(analysis.strips.x, dtype=float)
-    if on_grid:
-        cache: dict[int, _Sol] = {}
-        sols = []
-        for s in analysis.strips.solutions:
-            if id(s) not in cache:
-                cache[id(s)] = _Sol(np.asarray(s.pressure)[pick], s.panels)
-            sols.append(cache[id(s)])
-        mot = analysis.motions if model == "strip" else analysis.motions_2d
-        rao = _rao5(np.asarray(mot.rao)[pick], model)
-        loads = None
-        if with_loads:
-            L = analysis.loads if model == "strip" else analysis.loads_2d
-            loads = dataclasses.replace(L, omega=w.copy(), per_length=L.per_length[:, :, pick],
-                                        integrated=L.integrated[:, pick], from_p=L.from_p[:, pick],
-                                        from_q=L.from_q[:, pick])
-        return FrequencyData(w, model, x, tuple(sols), rao, loads, False, float(st.rho), float(st.g))
-
-    from swath_fe.analysis import _sections, model_2d
-    from swath_fe.hydro.strips import solve_stations
-    from swath_fe.cut_loads import cut_loads
-    from swath_fe.roll_damping import damp_strip
-
-    LOG.info("re-solving %d stations at %d frequencies off the analysis grid", len(analysis.stations), w.size)
-    sections = _sections(analysis.stations, st.n_panels)
-    strips = solve_stations(sections, analysis.strips.x, analysis.strips.dx, w, workers=st.workers,
-                            rho=st.rho, g=st.g, gap_damping=st.gap_damping)
-    hydro = analysis.hydrostatics
-    ship = analysis.mass
-    loads = None
-    # the same models as the analysis: viscous roll damping linearised at the
-    # reference amplitude (per frequency, so on- and off-grid agree), and the
-    # 2D model's midship section with the ship's mass and restoring
-    undamped = strips
-    if model == "strip":
-        strips, mot, _ = damp_strip(undamped, ship, st.roll_damping, volume_zb=hydro.volume * hydro.vcb)
-        if with_loads:
-            loads = cut_loads(strips.solutions, ship.sections, mot, x=strips.x, dx=strips.dx, cuts=st.cuts)
-    else:
-        mid = getattr(analysis, "midship", -1)
-        mid = analysis.representative if mid is None or mid < 0 else mid
-        mot, loads2, _, _ = model_2d(analysis.stations, undamped, ship, hydro, mid, st)
-        strips, _, _ = damp_strip(undamped, ship, st.roll_damping, volume_zb=hydro.volume * hydro.vcb)
-        if with_loads:
-            loads = loads2
-    cache = {}
-    sols = []
-    for s in strips.solutions:
-        if id(s) not in cache:
-            cache[id(s)] = _Sol(np.asarray(s.pressure), s.panels)
-        sols.append(cache[id(s)])
-    return FrequencyData(w, model, x, tuple(sols), _rao5(mot.rao, model), loads, True, float(st.rho), float(st.g))
+    w = np.asarray(analysis.omega, dtype=float).copy() if omega is None else omega
+    r = analysis.at(w, model=model)
+    return FrequencyData(r.omega, model, np.asarray(analysis.strips.x, dtype=float), _shared_sols(r.strips.solutions),
+                         _rao5(r.motions.rao, model), r.loads if with_loads else None, not r.on_grid,
+                         float(st.rho), float(st.g))
 
 
 def _rao5(rao: np.ndarray, model: str) -> np.ndarray:
@@ -606,25 +557,11 @@ def with_mapping_sections(analysis, fd: FrequencyData, points: np.ndarray, norma
     if picks.size > MAPPING_SECTIONS_MAX:
         picks = picks[np.unique(np.round(np.linspace(0, picks.size - 1, MAPPING_SECTIONS_MAX)).astype(int))]
     picks = picks[np.min(np.abs(picks[:, None] - fd.x[None, :]), axis=1) > 1e-6]
-    from swath_fe.geometry import contour_girth, girth_panel_count, station_section
-    from swath_fe.hydro.strips import solve_stations
-
-    st = analysis.settings
-    gmax = max(contour_girth(s.contours) for s in analysis.stations)
-    secs, xs = [], []
-    for xv in picks:
-        station = hull.section_at(float(xv))
-        if station.kind == "dry" or not station.contours:
-            continue
-        n = girth_panel_count(contour_girth(station.contours), gmax, st.n_panels)
-        secs.append(station_section(station, n_panels=n))
-        xs.append(float(xv))
-    if not secs:
+    xs, strips = analysis.cut_sections(picks, fd.omega)
+    if strips is None:
         return fd, info
     LOG.info("pressure mapping: %d target points lie far from the station contours; solving %d extra sections "
-             "at x = %s m", int(far.sum()), len(secs), np.round(xs, 3).tolist())
-    strips = solve_stations(secs, np.array(xs), np.zeros(len(xs)), fd.omega, workers=1, rho=st.rho, g=st.g,
-                            gap_damping=st.gap_damping)
+             "at x = %s m", int(far.sum()), xs.size, np.round(xs, 3).tolist())
     extra = tuple(_Sol(np.asarray(s.pressure), s.panels) for s in strips.solutions)
     x_all = np.concatenate([fd.x, xs])
     sols = fd.solutions + extra
@@ -1255,7 +1192,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         frequencies.  With ``nodal=True``: ``(LoadCaseSet, {case name: (n_nodes,)
         nodal pressure})``.
     """
-    _check_model(model)
+    check_model(model)
     wave_cases = as_case_list(cases)
     if not isinstance(target, TargetMesh):
         raise TypeError(f"target must be a TargetMesh, got {type(target).__name__}")
