@@ -12,7 +12,8 @@ Run: ``.venv/bin/python benchmarks/bench_strip.py``
 import time
 from pathlib import Path
 
-from swath_fe.analysis import analyse, load_example
+from swath_fe.analysis import analyse
+from swath_fe.config import load_example
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "swath4.toml"
 

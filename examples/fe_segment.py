@@ -692,7 +692,8 @@ def run_ccx(cs: LoadCaseSet, out_dir: Path, *, h: float, basename: str = "segmen
 # Driver
 # ----------------------------------------------------------------------------------
 def run_analysis(config: str | Path = ROOT / "examples" / "swath4.toml", *, n_frequencies: int = 60):
-    from swath_fe.analysis import analyse, load_example
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_example
 
     hull, settings, mass_cfg, _ = load_example(config, adapt=False, n_frequencies=n_frequencies)
     return analyse(hull, settings, mass_cfg, source=str(config))

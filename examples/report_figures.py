@@ -151,7 +151,8 @@ class ShipResult:
 
 
 def run_ship(key, omega_min, tail=True):
-    from swath_fe.analysis import analyse, load_example
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_example
 
     cfg_path = HERE / SHIPS[key]
     hull, settings, mass_cfg, cfg = load_example(cfg_path)

@@ -976,37 +976,3 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
                     settings=settings, representative=rep, notes=tuple(notes),
                     b_demihull=demihull_max_beam(stations), motion_resonances=motion_res, strips_undamped=strips,
                     roll_linearisation=lin, roll_linearisation_2d=lin2, midship=mid)
-
-
-def load_example(config_path, **overrides):
-    """Read one of the example TOML configs into (Hull, AnalysisSettings, MassConfig).
-
-    A stop-gap reader for the examples' tables ([hull], [stations],
-    [environment], [mass], [crossdeck]); the validated configuration of the
-    command line supersedes it.
-    """
-    import tomllib
-    from pathlib import Path
-
-    path = Path(config_path)
-    with open(path, "rb") as fh:
-        cfg = tomllib.load(fh)
-    h = cfg["hull"]
-    hull = Hull.from_file(path.parent / h["file"], units=h.get("units", "m"), scale=h.get("scale", 1.0),
-                          translate=tuple(h.get("translate", (0, 0, 0))), draft=h.get("draft"), twin=h.get("twin"))
-    env = cfg.get("environment", {})
-    m = cfg.get("mass", {})
-    mass_cfg = MassConfig(
-        z_g=m["z_g"], total_mass=m.get("total_mass"), x_g=m.get("x_g"),
-        radius_of_gyration_roll=m.get("radius_of_gyration_roll"),
-        radius_of_gyration_pitch=m.get("radius_of_gyration_pitch"),
-        radius_of_gyration_yaw=m.get("radius_of_gyration_yaw"),
-        strut_fraction=m.get("strut_fraction"), deck_fraction=m.get("deck_fraction"),
-        **({"strut_deck_mass_ratio": m["strut_deck_mass_ratio"]} if "strut_deck_mass_ratio" in m else {}),
-        allow_mass_mismatch=m.get("allow_mass_mismatch", False),
-    )
-    kw = dict(neutral_axis_height=cfg["crossdeck"]["neutral_axis_height"], n_stations=cfg.get("stations", {}).get("n", 40),
-              rho=env.get("rho", 1025.0), g=env.get("g", 9.81),
-              roll_damping=RollDampingConfig(**{k: float(v) for k, v in cfg.get("roll_damping", {}).items()}))
-    kw.update(overrides)
-    return hull, AnalysisSettings(**kw), mass_cfg, cfg

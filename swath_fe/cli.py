@@ -7,17 +7,20 @@ Subcommands::
     swath-fe sections HULL [--n N] [--out PNG] [--units U] [--scale S] [--translate X Y Z] [--draft T]
     swath-fe plugins
 
-``run`` drives the pipeline of one config: hull -> stations -> section
-hydrodynamics -> motions -> cut loads -> short-term statistics, then the
-load-case stage (:func:`load_case_stage`), and writes ``DIR/summary.json``
-(schema: ``schemas/summary.schema.json``; built by :func:`build_summary`).
+``run`` parses its options and calls :func:`swath_fe.pipeline.run` (hull ->
+stations -> section hydrodynamics -> motions -> cut loads -> short-term
+statistics -> load cases -> ``DIR/summary.json``, schema
+``schemas/summary.schema.json``), then prints the summary table; ``sections``
+plots with :func:`swath_fe.report.plot_stations`.  This module only parses,
+calls and prints: it imports the library's entry points (config, pipeline,
+geometry, report, exporters, sweep, files) inside its commands.
 
 Errors are one line ``swath-fe: error: <message>`` on stderr.  Exit status:
 0 success; 2 the command line or an input (config, hull file) is wrong;
 1 the run failed once its inputs were accepted (including ValueError raised by
 the library about the hull's physics, e.g. an unstable hull); 130 interrupted
 (Ctrl-C); 143 terminated (SIGTERM; 129 for SIGHUP).  Every input is checked
-before the analysis starts (:func:`check_inputs`, also run by ``validate``),
+before the analysis starts (:func:`swath_fe.pipeline.check_inputs`, also run by ``validate``),
 and ``run`` writes its output directory as one unit
 (:func:`swath_fe.files.staged_directory`).  Warnings are one line
 ``warning: <message>`` on stderr.
@@ -32,400 +35,23 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import datetime as _dt
-import json
 import logging
-import math
 import sys
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
-import numpy as np
-
-from swath_fe.conventions import COMPONENTS, STANDARD_CUTS
-from swath_fe.files import schema_path, sha256_file
-
 from swath_fe import __version__
+from swath_fe.pipeline import SOFTWARE_NAME
 
 LOG = logging.getLogger(__name__)
 
-PROG = "swath-fe"
-SUMMARY_NAME = "summary.json"
-SUMMARY_VERSION = 1
-SUMMARY_SCHEMA_PATH = schema_path("summary.schema.json")
-LOCATIONS = STANDARD_CUTS
+PROG = SOFTWARE_NAME
 EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 class UsageError(Exception):
     """The command line or an input file is wrong (exit status 2)."""
-
-
-# --------------------------------------------------------------------------
-# Pipeline pieces (no printing)
-# --------------------------------------------------------------------------
-@dataclass(frozen=True)
-class LoadCaseStageResult:
-    """What the load-case stage hands to the summary.
-
-    Attributes
-    ----------
-    computed : bool
-        Whether load cases were built (and exported).
-    equilibrium_residuals : tuple of dict
-        One per case: ``{"case": name, **Equilibrium.to_dict()}``.
-    manifest : pathlib.Path or None
-        The exporters' manifest.json.
-    design_picture : tuple or None
-        (TargetMesh, (n_faces,) pressure, label) of the design case, pictured
-        in the HTML report.
-    """
-
-    computed: bool = False
-    equilibrium_residuals: tuple = ()
-    manifest: Path | None = None
-    design_picture: tuple | None = None  # (TargetMesh, face pressures, label) for the report
-
-
-def read_load_case_target(config):
-    """The user FE mesh of ``load_cases.target_mesh``, scaled to m (None: the
-    hull mesh is the target).  Read before the analysis, so a bad mesh fails
-    at once.
-
-    Raises
-    ------
-    ValueError
-        Naming the config, the key and the file.
-    """
-    from swath_fe.loadcases import read_target_mesh
-
-    lc = config.data.get("load_cases", {})
-    if not lc.get("enabled", True) or not lc.get("target_mesh"):
-        return None
-    try:
-        target = read_target_mesh(config.path.parent / lc["target_mesh"])
-    except (ValueError, OSError) as exc:
-        raise ValueError(f"{config.path}: load_cases.target_mesh = {lc['target_mesh']!r}: {exc}") from None
-    scale = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "ft": 0.3048, "in": 0.0254}[lc.get("target_units", "m")]
-    if scale != 1.0:
-        # lengths in the mesh's unit: coordinates and shell thickness (sets, masses, density kept)
-        import dataclasses
-
-        target = dataclasses.replace(target, points=target.points * scale,
-                                     thickness=None if target.thickness is None else target.thickness * scale)
-    return target
-
-
-def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=None) -> LoadCaseStageResult:
-    """The load-case stage: design wave -> phase set -> load cases -> exporters.
-
-    From ``config.data["load_cases"]``: the design wave of the target response
-    (:func:`swath_fe.loadcases.design_wave`: its peak frequency, the amplitude
-    that gives ``level`` or the most probable maximum in the first sea state,
-    and the phase of the maximum), then the same wave at phases 0, step, ...,
-    mapped onto the target mesh (the hull mesh's wetted faces, or a user FE
-    mesh) with inertia loads (:func:`swath_fe.loadcases.build_load_cases`),
-    and written with every exporter of ``output.formats`` to ``DIR/loadcases``
-    with a manifest.
-
-    Parameters
-    ----------
-    analysis : swath_fe.analysis.Analysis
-    config : swath_fe.config.Config
-    out_dir : pathlib.Path
-    sea_states : sequence of swath_fe.config.SeaState
-    target : swath_fe.loadcases.TargetMesh, optional
-        The FE mesh already read by :func:`read_load_case_target` (default:
-        read it here, or take the hull mesh).
-
-    Returns
-    -------
-    LoadCaseStageResult
-    """
-    from swath_fe.config import export_basename
-    from swath_fe.exporters import export
-    from swath_fe.loadcases import TargetMesh, build_load_cases, design_wave, phase_set
-
-    lc = dict(config.data.get("load_cases", {}))
-    if not lc.get("enabled", True):
-        return LoadCaseStageResult()
-    formats = list(config.data.get("output", {}).get("formats", ["hdf5"]))
-    if target is None and lc.get("target_mesh"):
-        target = read_load_case_target(config)
-    if target is None:
-        # The hull mesh itself: the faces that reach below the waterline.
-        v, f = analysis.hull.vertices, analysis.hull.faces
-        wet = v[f][:, :, 2].min(axis=1) < 0.0
-        used, inv = np.unique(f[wet], return_inverse=True)
-        target = TargetMesh(points=v[used], cells=[("tri", inv.reshape(-1, 3))])
-    cut, comp = lc.get("response", ["crossdeck_midpoint", "M"])
-    level = lc.get("level")
-    ss = sea_states[0] if level is None and sea_states else None
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # grid-energy notes are reported by the statistics already
-        design = design_wave(analysis, cut=cut, component=comp, level=level, sea_state=ss, model=lc.get("model", "strip"))
-    cases = [design] + phase_set(omega=design.omega, amplitude=design.amplitude, step_deg=lc.get("phase_step_deg", 30),
-                                 g=analysis.settings.g, name="design_phase")
-    case_set = build_load_cases(analysis, target, cases, model=lc.get("model", "strip"), masses=lc.get("masses", "hydro"),
-                                balance=bool(lc.get("balance", True)))
-    report = export(case_set, out_dir / "loadcases", formats=formats, basename=export_basename(config))
-    residuals = tuple({"case": c.name, **c.equilibrium.to_dict(), "balanced": bool(c.definition["balance"]["applied"]),
-                       "pre_balance": dict(c.definition["balance"]["pre_balance"])} for c in case_set.cases)
-    picture = (case_set.mesh, case_set.cases[0].face_pressure,
-               f"design wave for {comp} at {cut}: omega {design.omega:.4g} rad/s, A {design.amplitude:.3g} m, "
-               f"phase {design.phase_deg:.0f} deg")
-    return LoadCaseStageResult(computed=True, equilibrium_residuals=residuals, manifest=report.manifest,
-                               design_picture=picture)
-
-
-def _finite_or_none(v) -> float | None:
-    v = float(v)
-    return v if math.isfinite(v) else None
-
-
-def load_statistics(analysis, sea_states) -> tuple[dict, list[dict], list[str], list[dict]]:
-    """Peaks of the integrated loads and their short-term statistics.
-
-    The gap resonances of the analysis enter the statistics as pole terms
-    fitted to the adaptive grid's samples (:func:`swath_fe.statistics.fit_pole_terms`),
-    integrated in closed form by :func:`swath_fe.statistics.response_statistics`.
-    Each sea state uses its own transfer functions: the quadratic roll
-    damping linearised on that sea state's roll-velocity standard deviation
-    (:meth:`swath_fe.analysis.Analysis.sea_state_model`).  The peaks are of
-    the regular-wave transfer functions, away from the near-trapped gap
-    resonances and isolated spikes (:func:`swath_fe.curphey_lee_scales.diffraction_peak`).
-
-    Parameters
-    ----------
-    analysis : swath_fe.analysis.Analysis
-    sea_states : sequence of swath_fe.config.SeaState
-
-    Returns
-    -------
-    loads : dict
-        ``loads[location][component]`` as in ``schemas/summary.schema.json``.
-    sea_state_rows : list of dict
-        The sea states with their wave Tz and the energy fraction outside the grid.
-    notes : list of str
-    failures : list of dict
-        Statistics that could not be computed (recorded, not raised).
-    """
-    from swath_fe.statistics import ENERGY_OUTSIDE_TOLERANCE, SpectralGridWarning, fit_pole_terms, response_statistics
-
-    omega = np.asarray(analysis.omega, dtype=float)
-    lob = np.asarray(analysis.lambda_over_bm, dtype=float)
-    wavelength = np.asarray(analysis.wavelength, dtype=float)
-    notes: list[str] = []
-    failures: list[dict] = []
-    rows = []
-    for ss in sea_states:
-        outside = float(ss.spectrum.energy_fraction_outside(omega[0], omega[-1]))
-        if outside > ENERGY_OUTSIDE_TOLERANCE:
-            notes.append(
-                f"sea state {ss.name!r}: {outside:.1%} of the wave energy lies outside the frequency grid "
-                f"[{omega[0]:.4g}, {omega[-1]:.4g}] rad/s; its response statistics are truncated to the grid"
-            )
-        row = {"name": ss.name, "spectrum": ss.parameters["spectrum"], "hs": float(ss.spectrum.hs),
-               "tp": float(ss.spectrum.tp), "tz": float(ss.spectrum.tz),
-               "duration_hours": float(ss.parameters["duration_hours"]), "energy_outside_grid": min(1.0, outside)}
-        if "gamma" in ss.parameters:
-            row["gamma"] = float(ss.parameters["gamma"])
-        rows.append(row)
-    from swath_fe.curphey_lee_scales import diffraction_peak
-
-    ss_models = [analysis.sea_state_model(ss.spectrum) for ss in sea_states]
-    for row, (_, _, lin) in zip(rows, ss_models):
-        if lin is not None:
-            row["roll_velocity_std"] = float(lin.amplitude[0])
-            row["roll_damping_equivalent"] = float(lin.b_eq[0])
-            if lin.b_crit > 0:
-                row["roll_damping_fraction_of_critical"] = float(lin.b_eq[0] / lin.b_crit)
-    loads: dict = {}
-    for loc in LOCATIONS:
-        loads[loc] = {}
-        for comp in COMPONENTS:
-            H = np.asarray(analysis.loads.total(loc, comp))
-            mag = np.abs(H)
-            try:
-                k = diffraction_peak(omega, H, analysis.resonances, 5.0, 0.03)
-            except ValueError:  # every sample near a resonance: the plain maximum
-                k = int(np.argmax(mag))
-            stats = []
-            for ss, (_, ss_loads, _) in zip(sea_states, ss_models):
-                Hs = np.asarray(ss_loads.total(loc, comp))
-                poles = fit_pole_terms(omega, Hs, analysis.resonances)
-                entry = {"sea_state": ss.name, "significant_amplitude": None, "mpm": None, "tz": None}
-                try:
-                    with warnings.catch_warnings():
-                        # Reported once per sea state above, with its fraction.
-                        warnings.simplefilter("ignore", SpectralGridWarning)
-                        st = response_statistics(omega, Hs, ss.spectrum, resonances=poles, duration=ss.duration)
-                    entry.update(significant_amplitude=_finite_or_none(st.significant_amplitude),
-                                 mpm=None if st.mpm is None else _finite_or_none(st.mpm),
-                                 tz=_finite_or_none(st.tz))
-                except ValueError as exc:
-                    failures.append({"stage": "statistics", "what": f"{loc}.{comp} in {ss.name!r}", "error": str(exc)})
-                stats.append(entry)
-            try:
-                peak_err = _finite_or_none(float(analysis.loads.error(loc, comp)[k]))
-            except ValueError:
-                peak_err = None  # single-level solutions carry no estimate
-            loads[loc][comp] = {
-                "peak": float(mag[k]),
-                "peak_error": peak_err,
-                "omega_peak": float(omega[k]),
-                "lambda_over_bm_peak": float(lob[k]),
-                "wavelength_peak": float(wavelength[k]),
-                "statistics": stats,
-            }
-    return loads, rows, notes, failures
-
-
-def _motion_resonance_entry(analysis, r) -> dict:
-    m = analysis.motions if r.model == "strip" else analysis.motions_2d
-    near = np.abs(m.omega - r.omega) <= 2 * abs(r.half_width)
-    peak = float(np.max(np.abs(m[r.mode])[near])) if near.any() else None
-    return {"mode": r.mode, "model": r.model, "omega": float(r.omega),
-            "q_factor": _finite_or_none(r.q_factor), "period": float(r.period), "peak": peak}
-
-
-def build_summary(analysis, config, *, sea_states, load_cases: LoadCaseStageResult, out_dir: Path,
-                  overrides: dict | None = None) -> dict:
-    """The ``summary.json`` document (see ``schemas/summary.schema.json``).
-
-    Parameters
-    ----------
-    analysis : swath_fe.analysis.Analysis
-    config : swath_fe.config.Config
-    sea_states : sequence of swath_fe.config.SeaState
-    load_cases : LoadCaseStageResult
-    out_dir : pathlib.Path
-        Directory of the summary (the manifest path is made relative to it).
-    overrides : dict, optional
-        Command-line options that changed the settings.
-
-    Returns
-    -------
-    dict
-        Plain JSON values (no NaN).
-    """
-    from swath_fe.conventions import PHASE_REFERENCE, TIME_CONVENTION
-
-    loads, rows, stat_notes, failures = load_statistics(analysis, sea_states)
-    hydro, ship = analysis.hydrostatics, analysis.mass
-    nat = analysis.motions.natural_periods
-    omega = np.asarray(analysis.omega)
-    lob = np.asarray(analysis.lambda_over_bm)
-    manifest = None
-    if load_cases.manifest is not None:
-        manifest = Path(load_cases.manifest).resolve().relative_to(Path(out_dir).resolve()).as_posix()
-    doc = {
-        "summary_version": SUMMARY_VERSION,
-        "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
-        "software": {"name": PROG, "version": __version__},
-        "inputs": {
-            "config": str(config.path),
-            "config_sha256": config.sha256,
-            "hull_file": str(config.hull_file),
-            "hull_sha256": sha256_file(config.hull_file),
-            "overrides": dict(overrides or {}),
-            "reference": config.section("reference"),
-            "generator": config.section("generator"),
-        },
-        "conventions": {
-            "time": TIME_CONVENTION,
-            "phase_reference": PHASE_REFERENCE,
-            "axes": "x forward, y to port, z up; origin on the calm waterline at the centreplane",
-            "heading": "beam seas, deep water",
-            "loads": "strip model, integrated over the length, per unit wave amplitude; force and moment that the "
-                     "starboard part exerts on the port part, averaged over the two free bodies",
-            "significant_amplitude": "2 sqrt(m0) of the response spectrum |H|^2 S(omega)",
-        },
-        "units": {"V2": "N", "V3": "N", "M": "N m", "peak": "per m of wave amplitude", "omega": "rad/s",
-                  "period": "s", "wavelength": "m", "hs": "m", "mass": "kg", "length": "m"},
-        "hull": {
-            "twin": bool(analysis.hull.twin),
-            "displacement": float(hydro.displacement),
-            "volume": float(hydro.volume),
-            "b_m": float(analysis.b_m),
-            "b_demihull": float(analysis.b_demihull),
-            "n_wet_stations": len(analysis.stations),
-            "gm_t": None if hydro.gm_t is None else _finite_or_none(hydro.gm_t),
-            "total_mass": float(ship.total_mass),
-            "z_g": float(ship.z_g),
-        },
-        "frequencies": {
-            "n": int(omega.size),
-            "omega_min": float(omega.min()),
-            "omega_max": float(omega.max()),
-            "lambda_over_bm_min": float(lob.min()),
-            "lambda_over_bm_max": float(lob.max()),
-            "adapted": bool(analysis.settings.adapt and analysis.settings.omega is None),
-        },
-        "natural_periods": {k: _finite_or_none(v) for k, v in nat.items() if k in ("heave", "roll", "pitch")},
-        "natural_periods_coupled": {k: _finite_or_none(v) for k, v in analysis.motions.coupled_natural_periods.items()
-                                    if k in ("heave", "roll", "pitch")},
-        "roll_damping": _roll_damping_summary(analysis),
-        "resonances": [
-            {"omega": float(r.omega), "q_factor": float(r.q_factor), "wavelength": float(r.wavelength),
-             "lambda_over_bm": float(r.wavelength / analysis.b_m), "symmetry": str(r.symmetry),
-             "omega_extrapolated": float(r.location),
-             "omega_error": None if r.omega_error is None else _finite_or_none(r.omega_error)}
-            for r in analysis.resonances
-        ],
-        "motion_resonances": [_motion_resonance_entry(analysis, r) for r in analysis.motion_resonances],
-        "sea_states": rows,
-        "loads": loads,
-        "equilibrium_residuals": [dict(r) for r in load_cases.equilibrium_residuals],
-        "load_cases": {
-            "computed": bool(load_cases.computed),
-            "formats": list(config.data["output"]["formats"]),
-            "manifest": manifest,
-        },
-        "notes": list(analysis.notes) + stat_notes,
-        "failures": failures,
-    }
-    doc["natural_periods"].setdefault("heave", None)
-    doc["natural_periods"].setdefault("roll", None)
-    return doc
-
-
-def _roll_damping_summary(analysis) -> dict:
-    """The viscous roll damping inputs and its regular-wave linearisation (strip model)."""
-    cfg = analysis.settings.roll_damping
-    out = {"linear_fraction": float(cfg.linear_fraction), "drag_coefficient": float(cfg.drag_coefficient),
-           "reference_amplitude": float(cfg.reference_amplitude), "enabled": bool(cfg.enabled)}
-    lin = analysis.roll_linearisation
-    if lin is not None:
-        k = int(np.argmax(lin.amplitude))
-        out.update(b1=float(lin.b1), b2=float(lin.b2), critical=_finite_or_none(lin.b_crit),
-                   peak_roll_amplitude=float(lin.amplitude[k]), omega_peak_roll=float(analysis.omega[k]),
-                   equivalent_at_peak=float(lin.b_eq[k]),
-                   fraction_of_critical_at_peak=_finite_or_none(lin.b_eq[k] / lin.b_crit) if lin.b_crit > 0 else None,
-                   residual=float(lin.residual), iterations=int(lin.iterations))
-    return out
-
-
-def validate_summary(doc: dict) -> None:
-    """Check a summary against ``schemas/summary.schema.json``.
-
-    Raises
-    ------
-    RuntimeError
-        The document breaks the schema (a bug of the writer, not of the inputs).
-    """
-    import jsonschema
-
-    with open(SUMMARY_SCHEMA_PATH, encoding="utf-8") as fh:
-        schema = json.load(fh)
-    err = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(doc))
-    if err is not None:
-        where = "/".join(str(p) for p in err.absolute_path) or "(top level)"
-        raise RuntimeError(f"summary.json does not match its schema at {where}: {err.message}")
 
 
 # --------------------------------------------------------------------------
@@ -532,56 +158,24 @@ def _load_config(path):
         raise UsageError(str(exc)) from exc
 
 
-#: What ``swath-fe run`` writes into its output directory (and nothing else).
-RUN_OUTPUTS = frozenset({SUMMARY_NAME, "results.h5", "report.html", "loadcases"})
-
-
-@dataclass(frozen=True)
-class RunInputs:
-    """Every input of a run, built and checked before the analysis starts."""
-
-    hull: Any
-    settings: Any
-    mass: Any
-    sea_states: tuple
-    target: Any  # TargetMesh or None (the hull mesh)
-
-
-def check_inputs(cfg, overrides: dict | None = None, *, out_dir: Path | None = None) -> RunInputs:
-    """Check everything a run needs before computing anything: the output
-    directory, the hull file and its placement (:func:`swath_fe.geometry.check_placement`),
-    the settings, the mass data, the sea states and the FE target mesh.
-
-    Raises
-    ------
-    UsageError
-        The first problem, one line naming the file, the key and the value.
-    """
-    from swath_fe.files import check_output_dir
+def _check_inputs(cfg, overrides=None, *, out_dir=None):
+    from swath_fe.pipeline import InputError, check_inputs
 
     try:
-        if out_dir is not None:
-            check_output_dir(out_dir, own_names=RUN_OUTPUTS)
-        hull = cfg.hull()
-        settings = cfg.settings(**(overrides or {}))
-        mass = cfg.mass()
-        sea_states = cfg.sea_states()
-        target = read_load_case_target(cfg)
-    except (ValueError, OSError) as exc:
+        return check_inputs(cfg, overrides, out_dir=out_dir)
+    except InputError as exc:
         raise UsageError(str(exc)) from exc
-    return RunInputs(hull=hull, settings=settings, mass=mass, sea_states=sea_states, target=target)
 
 
 def cmd_validate(args) -> int:
     cfg = _load_config(args.config)
-    check_inputs(cfg, out_dir=Path(args.out) if args.out is not None else None)
+    _check_inputs(cfg, out_dir=Path(args.out) if args.out is not None else None)
     print(f"{cfg.path}: OK")
     return EXIT_OK
 
 
 def cmd_run(args) -> int:
-    from swath_fe.files import staged_directory, write_text_atomic
-    from swath_fe.analysis import analyse
+    from swath_fe.pipeline import SUMMARY_NAME, InputError, run
 
     cfg = _load_config(args.config)
     if args.workers is not None and args.workers < 1:
@@ -596,87 +190,22 @@ def cmd_run(args) -> int:
     out_dir = Path(args.out) if args.out is not None else Path("out") / cfg.path.stem
     if getattr(args, "dask_workers", None) is not None and args.dask_workers < 1:
         raise UsageError(f"--dask-workers must be >= 1, got {args.dask_workers}")
-    inputs = check_inputs(cfg, overrides, out_dir=out_dir)
-    progress = _Progress(enabled=not args.quiet)
+    inputs = _check_inputs(cfg, overrides, out_dir=out_dir)
     try:
-        analysis = analyse(inputs.hull, inputs.settings, inputs.mass, source=str(cfg.path), callback=progress)
-    finally:
-        progress.close()
-    a3 = None
-    if inputs.settings.compare or inputs.settings.backend == "capytaine":
-        # The 3D backend next to the strip analysis (swath_fe.hydro3d), before
-        # anything is written.
-        a3 = _run_3d(args, cfg, analysis, inputs.mass)
-    from swath_fe.report import write_report
-    from swath_fe.results_file import write_results_hdf5
-
-    # Every output is written into a staging directory beside DIR, which then
-    # replaces DIR in one rename: a run that fails or is killed on the way
-    # leaves the previous output whole, never a mix of two runs.
-    with staged_directory(out_dir) as stage:
-        load_cases = load_case_stage(analysis, cfg, stage, inputs.sea_states, target=inputs.target)
-        doc = build_summary(analysis, cfg, sea_states=inputs.sea_states, load_cases=load_cases, out_dir=stage,
-                            overrides=overrides)
-        extra_sections = []
-        if a3 is not None:
-            from swath_fe.hydro3d.compare import report_sections, summary_block
-
-            doc["hydro3d"] = summary_block(analysis, a3)
-            extra_sections = report_sections(analysis, a3)
-        validate_summary(doc)
-        write_results_hdf5(analysis, stage / "results.h5", source=str(cfg.path))
-        write_report(analysis, stage / "report.html", summary=doc, design_case=load_cases.design_picture,
-                     title=f"swath-fe: {cfg.path.name}", extra_sections=extra_sections)
-        write_text_atomic(stage / SUMMARY_NAME, json.dumps(doc, indent=2, allow_nan=False) + "\n")
-    print(format_summary_table(doc))
+        result = run(cfg, out_dir, overrides=overrides, inputs=inputs, progress=lambda: _Progress(not args.quiet),
+                     scheduler=args.scheduler, dask_workers=args.dask_workers)
+    except InputError as exc:  # an optional dependency of the 3D backend is missing
+        raise UsageError(str(exc)) from exc
+    print(format_summary_table(result.summary))
     print(f"summary: {out_dir / SUMMARY_NAME}")
     print(f"results: {out_dir / 'results.h5'}")
     print(f"report:  {out_dir / 'report.html'}")
     return EXIT_OK
 
 
-def _run_3d(args, cfg, analysis, mass):
-    """The 3D frequencies on the local pool (``--workers``) or on Dask
-    (``--scheduler``, ``--dask-workers``), with progress per frequency."""
-    import contextlib
-    import os
-
-    from swath_fe.hydro3d.compare import run_compare
-
-    n = int(cfg.section("hydro").get("n_frequencies", 24))
-    if args.dask_workers is not None and args.dask_workers < 1:
-        raise UsageError(f"--dask-workers must be >= 1, got {args.dask_workers}")
-    progress = _Progress(enabled=not args.quiet)
-    try:
-        with contextlib.ExitStack() as stack:
-            client = None
-            if args.scheduler or args.dask_workers:
-                from distributed import Client, LocalCluster
-
-                if args.scheduler:
-                    client = stack.enter_context(Client(args.scheduler))
-                else:
-                    cluster = stack.enter_context(LocalCluster(n_workers=int(args.dask_workers), threads_per_worker=1,
-                                                               processes=True, dashboard_address=None))
-                    client = stack.enter_context(Client(cluster))
-            workers = analysis.settings.workers if analysis.settings.workers is not None else (os.cpu_count() or 1)
-            from swath_fe.hydro3d.capytaine_backend import CapytaineBackend
-
-            hy = cfg.section("hydro")
-            st = analysis.settings
-            backend = CapytaineBackend(analysis.hull, panels=st.panels_3d, rho=st.rho, g=st.g,
-                                       lid=bool(hy.get("lid", True)), method=str(hy.get("method", "direct")))
-            return run_compare(analysis, mass, n_frequencies=n, workers=workers, scheduler=client, callback=progress,
-                               backend=backend)
-    except ImportError as exc:
-        raise UsageError(str(exc)) from exc
-    finally:
-        progress.close()
-
-
 def cmd_sections(args) -> int:
-    from swath_fe.files import atomic_path
-    from swath_fe.geometry import KIND_DRY, Hull, slice_mesh
+    from swath_fe.geometry import Hull
+    from swath_fe.report import plot_stations
 
     if args.n < 1:
         raise UsageError(f"--n must be >= 1, got {args.n}")
@@ -687,41 +216,7 @@ def cmd_sections(args) -> int:
     except (ValueError, OSError) as exc:
         raise UsageError(str(exc)) from exc
     out = Path(args.out) if args.out is not None else Path(Path(args.hull).stem + "_sections.png")
-    xs = np.array([s.x for s in stations])
-    loops = slice_mesh(hull.vertices, hull.faces, xs, axis=0)
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib import cm, colors
-
-    norm = colors.Normalize(vmin=float(xs.min()), vmax=float(xs.max()) if xs.max() > xs.min() else float(xs.min()) + 1)
-    cmap = matplotlib.colormaps["viridis"]
-    fig, ax = plt.subplots(figsize=(9, 5), dpi=120)
-    try:
-        for st, plane in zip(stations, loops):
-            c = cmap(norm(st.x))
-            for pts, closed in plane:
-                p = np.vstack([pts, pts[:1]]) if closed else pts
-                ax.plot(p[:, 0], p[:, 1], color=c, lw=0.6, alpha=0.5)
-            for wet in st.all_contours:
-                w = np.asarray(wet)
-                ax.plot(w[:, 0], w[:, 1], color=c, lw=1.2)
-        ax.axhline(0.0, color="tab:blue", lw=0.8, ls="--", label="waterline z = 0")
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.set_xlabel("y, m (to port)")
-        ax.set_ylabel("z, m (up)")
-        n_wet = sum(s.kind != KIND_DRY for s in stations)
-        ax.set_title(f"{Path(args.hull).name}: {len(stations)} stations ({n_wet} wet); wetted contours bold")
-        sm = cm.ScalarMappable(norm=norm, cmap=cmap)
-        fig.colorbar(sm, ax=ax, label="x, m (forward)")
-        ax.legend(loc="lower right", fontsize="small")
-        fig.tight_layout()
-        with atomic_path(out, suffix=".png") as tmp:
-            fig.savefig(tmp, format="png")
-    finally:
-        plt.close(fig)
+    plot_stations(hull, stations, out, name=Path(args.hull).name)
     print(f"{'x m':>10} {'dx m':>8} {'kind':<17} {'area m^2':>10} {'wl breadth m':>12}")
     for s in stations:
         print(f"{s.x:10.4g} {s.dx:8.4g} {s.kind:<17} {s.area:10.4g} {s.waterline_breadth:12.4g}")

@@ -8,7 +8,9 @@ cannot express (ranges in order, the hull file exists, the exporters are
 installed, sea-state names are unique) and returns a frozen :class:`Config`.
 Its builders hand each stage the object it takes:
 
-* :meth:`Config.hull` -> :class:`swath_fe.geometry.Hull`
+* :meth:`Config.hull` -> :class:`swath_fe.geometry.Hull` (through
+  :func:`hull_from_table`, the one hull-table builder, which the sweep's hull
+  variants use too)
 * :meth:`Config.settings` -> :class:`swath_fe.analysis.AnalysisSettings`
 * :meth:`Config.mass` -> :class:`swath_fe.mass.MassConfig`
 * :meth:`Config.sea_states` -> tuple of :class:`swath_fe.statistics.SeaState`
@@ -20,6 +22,14 @@ Tables (see the schema for every key): ``[hull]``, ``[stations]``,
 ``[environment]``, ``[mass]``, ``[crossdeck]``, ``[frequencies]``, ``[hydro]``,
 ``[[sea_states]]``, ``[output]``, and the free-form metadata tables
 ``[reference]`` and ``[generator]``.
+
+:func:`load_example` reads an example config into the analysis inputs with
+the analysis' own default settings (scripts, tests, benchmarks).
+
+Imports: the standard library, numpy, jsonschema and :mod:`swath_fe.files` at
+the top; the stage modules whose objects the builders make (geometry,
+analysis, mass, roll_damping, spectra, loads, exporters) inside the builders,
+so that importing the config reads no stage.  Never pipeline or cli.
 """
 
 from __future__ import annotations
@@ -111,19 +121,8 @@ class Config:
             The mesh cannot be read or fails the geometry checks (the message
             names the file).
         """
-        h = self.data["hull"]
-        m = self.data["mass"]
         try:
-            return place_hull(
-                self.hull_file,
-                units=h["units"],
-                scale=float(h["scale"]),
-                translate=tuple(float(v) for v in h["translate"]),
-                draft=_opt_float(h.get("draft")),
-                twin=h.get("twin"),
-                symmetry_tol=_opt_float(h.get("symmetry_tol")),
-                strut_split_given=m.get("strut_fraction") is not None and m.get("deck_fraction") is not None,
-            )
+            return hull_from_table(self.data["hull"], file=self.hull_file, mass=self.data["mass"])
         except ValueError as exc:
             raise ValueError(f"{self.path}: {exc}") from None
 
@@ -203,6 +202,50 @@ class Config:
 
         g = float(self.data["environment"]["g"])
         return tuple(SeaState.from_parameters(entry, g=g) for entry in self.data["sea_states"])
+
+
+def hull_from_table(table: Mapping[str, Any], *, file=None, key: str = "hull", mass: Mapping[str, Any] | None = None):
+    """The one builder from a hull table to a placed, checked twin hull.
+
+    A config's ``[hull]`` (:meth:`Config.hull`) and a sweep's
+    ``[[sweep.hulls]]`` entries (:mod:`swath_fe.sweep`) both come here; the
+    keys and their defaults are the schema's: ``file``, ``units`` ('m'),
+    ``scale`` (1), ``translate`` ((0, 0, 0), m), ``draft`` (m, default: as
+    meshed), ``twin`` (default: detected), ``symmetry_tol`` (m, default:
+    automatic).
+
+    Parameters
+    ----------
+    table : mapping
+    file : path-like, optional
+        The mesh file, resolved (default: ``table['file']`` as given).
+    key : str
+        The table's key path, for the messages.
+    mass : mapping, optional
+        The mass table that goes with the hull (its strut/deck split decides
+        a placement check).
+
+    Returns
+    -------
+    swath_fe.geometry.Hull
+
+    Raises
+    ------
+    ValueError
+        Naming the file, the key and the value (see :func:`place_hull`).
+    """
+    m = mass or {}
+    return place_hull(
+        table["file"] if file is None else file,
+        units=table.get("units", "m"),
+        scale=float(table.get("scale", 1.0)),
+        translate=tuple(float(v) for v in table.get("translate", (0.0, 0.0, 0.0))),
+        draft=_opt_float(table.get("draft")),
+        twin=table.get("twin"),
+        symmetry_tol=_opt_float(table.get("symmetry_tol")),
+        key=key,
+        strut_split_given=m.get("strut_fraction") is not None and m.get("deck_fraction") is not None,
+    )
 
 
 def place_hull(path, *, units: str = "m", scale: float = 1.0, translate=(0.0, 0.0, 0.0), draft: float | None = None,
@@ -305,6 +348,28 @@ def load_config(path, *, check_plugins: bool = True) -> Config:
     if check_plugins:
         _check_formats(data, str(path))
     return Config(path=path, data=data, hull_file=hull_file, sha256=hashlib.sha256(raw).hexdigest())
+
+
+def load_example(config_path, **overrides):
+    """Read one of the example TOML configs into (Hull, AnalysisSettings, MassConfig, data).
+
+    The config is validated and built as a run builds it (:func:`load_config`;
+    the hull through :func:`hull_from_table`, the mass, rho, g and roll damping
+    from their tables).  The analysis settings keep the defaults of
+    :class:`swath_fe.analysis.AnalysisSettings`
+    except the config's ``crossdeck.neutral_axis_height``, ``stations.n``,
+    ``environment`` and ``[roll_damping]`` (what the examples and tests were
+    calibrated on); ``overrides`` replace any field.  ``data`` is the
+    validated config content (:attr:`swath_fe.config.Config.data`).
+    """
+    from swath_fe.analysis import AnalysisSettings
+
+    cfg = load_config(config_path, check_plugins=False)
+    env = cfg.data["environment"]
+    kw = dict(neutral_axis_height=cfg.data["crossdeck"]["neutral_axis_height"], n_stations=cfg.data["stations"]["n"],
+              rho=env["rho"], g=env["g"], roll_damping=cfg.roll_damping())
+    kw.update(overrides)
+    return cfg.hull(), AnalysisSettings(**kw), cfg.mass(), cfg.data
 
 
 def _check_load_cases(data: dict, path: Path) -> None:

@@ -6,6 +6,12 @@ the significant amplitudes against Hs, and, when a design load case with
 face pressures is given, its pressure shaded on the target mesh's faces from
 three viewpoints (:func:`figure_pressure`); every
 figure is a base64 PNG inside one HTML file (no external files).
+:func:`plot_stations` draws the ``swath-fe sections`` PNG of a hull's cuts.
+
+Imports: numpy, matplotlib (inside the figure functions), and of the package
+:mod:`swath_fe.files`, :mod:`swath_fe.geometry` (slicing), :mod:`swath_fe.spectra`
+and :mod:`swath_fe.statistics` (the irregular-sea figure); it draws the
+analysis and summary objects it is given and never runs a solver stage.
 """
 
 from __future__ import annotations
@@ -275,6 +281,67 @@ def figure_pressure(mesh, pressure, title, *, views=PRESSURE_VIEWS) -> str:
     fig.suptitle(title, fontsize=10)
     fig.subplots_adjust(left=0.01, right=0.84, top=0.95, bottom=0.01, hspace=0.12)
     return _png(fig)
+
+
+def plot_stations(hull, stations, path, *, name: str | None = None) -> Path:
+    """The ``swath-fe sections`` figure: every cut of ``stations`` in the y-z
+    plane, coloured by x, the whole cut thin and the wetted contours bold,
+    with the calm waterline; written as a PNG (atomically).
+
+    Parameters
+    ----------
+    hull : swath_fe.geometry.Hull
+    stations : sequence of Station
+        Cuts of ``hull`` (``hull.stations(n)``), x in m.
+    path : path-like
+        The PNG file.
+    name : str, optional
+        The hull's name in the title (default: ``hull.source``).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import cm, colors
+
+    from .files import atomic_path
+    from .geometry import KIND_DRY, slice_mesh
+
+    out = Path(path)
+    xs = np.array([s.x for s in stations])
+    loops = slice_mesh(hull.vertices, hull.faces, xs, axis=0)
+    norm = colors.Normalize(vmin=float(xs.min()), vmax=float(xs.max()) if xs.max() > xs.min() else float(xs.min()) + 1)
+    cmap = matplotlib.colormaps["viridis"]
+    fig, ax = plt.subplots(figsize=(9, 5), dpi=120)
+    try:
+        for st, plane in zip(stations, loops):
+            c = cmap(norm(st.x))
+            for pts, closed in plane:
+                p = np.vstack([pts, pts[:1]]) if closed else pts
+                ax.plot(p[:, 0], p[:, 1], color=c, lw=0.6, alpha=0.5)
+            for wet in st.all_contours:
+                w = np.asarray(wet)
+                ax.plot(w[:, 0], w[:, 1], color=c, lw=1.2)
+        ax.axhline(0.0, color="tab:blue", lw=0.8, ls="--", label="waterline z = 0")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("y, m (to port)")
+        ax.set_ylabel("z, m (up)")
+        n_wet = sum(s.kind != KIND_DRY for s in stations)
+        title = name if name is not None else str(getattr(hull, "source", "hull"))
+        ax.set_title(f"{title}: {len(stations)} stations ({n_wet} wet); wetted contours bold")
+        sm = cm.ScalarMappable(norm=norm, cmap=cmap)
+        fig.colorbar(sm, ax=ax, label="x, m (forward)")
+        ax.legend(loc="lower right", fontsize="small")
+        fig.tight_layout()
+        with atomic_path(out, suffix=".png") as tmp:
+            fig.savefig(tmp, format="png")
+    finally:
+        plt.close(fig)
+    return out
 
 
 def write_report(analysis, path, *, summary: dict | None = None, design_case=None, title: str = "swath-fe run",

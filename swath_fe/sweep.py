@@ -26,6 +26,12 @@ JSON-able dict, so it runs in a process pool or on a Dask worker).  Finished
 variants are cached under ``<out>/cache/<hash>.json`` by a content hash of
 their inputs and the software version, so a rerun skips them; a failed
 variant is recorded with its error and does not stop the sweep.
+
+Hull-file variants are built by the config's hull-table builder
+(:func:`swath_fe.config.hull_from_table`), as a config's hull is.
+
+Imports: numpy, :mod:`swath_fe.files`, :mod:`swath_fe.procpool`, and inside the functions config, generator, geometry, analysis, mass and
+statistics; never pipeline or cli.
 """
 
 from __future__ import annotations
@@ -268,13 +274,9 @@ def _check_mass(mass, z_g: float, path: Path) -> None:
 
 
 def _hull_of(h: dict, *, key: str = "hull", mass: dict | None = None):
-    from .config import place_hull
+    from .config import hull_from_table
 
-    mass = mass or {}
-    return place_hull(h["file"], units=h.get("units", "m"), scale=h.get("scale", 1.0),
-                      translate=tuple(h.get("translate", (0, 0, 0))), draft=h.get("draft"), twin=h.get("twin"),
-                      key=key,
-                      strut_split_given=mass.get("strut_fraction") is not None and mass.get("deck_fraction") is not None)
+    return hull_from_table(h, key=key, mass=mass)
 
 
 def _check_hull(h: dict, where: str, path: Path, mass: dict, *, shown: str) -> None:

@@ -259,7 +259,7 @@ SWATH4_REF = Path(__file__).parent / "reference" / "swath4_4x.json"
 
 
 def _swath4():
-    from swath_fe.analysis import load_example
+    from swath_fe.config import load_example
 
     return load_example(ROOT / "examples" / "swath4.toml")
 

@@ -48,7 +48,7 @@ class _Records(logging.Handler):
 @pytest.fixture(scope="module")
 def bundled(tmp_path_factory):
     from swath_fe.analysis import analyse
-    from swath_fe.cli import load_case_stage
+    from swath_fe.pipeline import load_case_stage
     from swath_fe.config import load_config
 
     out = tmp_path_factory.mktemp("bundled")

@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def swath4_hull():
-    from swath_fe.analysis import load_example
+    from swath_fe.config import load_example
 
     hull, _, _, _ = load_example(ROOT / "examples" / "swath4.toml")
     return hull
@@ -277,7 +277,8 @@ def test_panel_path_on_strip_panels_reproduces_the_strip_pipeline():
     cut loads computed by swath_fe.hydro3d from the strip backend's panel
     pressures equal those of swath_fe.motions / swath_fe.cut_loads on a tapered
     hull (SWATH 4), to round-off, for every cut, source and station."""
-    from swath_fe.analysis import load_example, analyse
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_example
     from swath_fe.hydro3d.analysis3d import cut_loads_3d, solve_motions
     from swath_fe.hydro3d.backend import strip_result
 
@@ -374,7 +375,7 @@ def test_cli_run_compare_writes_both_backends(tmp_path, capsys):
     import trimesh
 
     from swath_fe import cli
-    from swath_fe.cli import SUMMARY_SCHEMA_PATH
+    from swath_fe.pipeline import SUMMARY_SCHEMA_PATH
 
     sys.path.insert(0, str(ROOT / "tests"))
     from test_cli import CASE_TOML

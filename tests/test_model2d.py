@@ -26,7 +26,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from swath_fe.analysis import load_example, model_2d
+from swath_fe.analysis import model_2d
+from swath_fe.config import load_example
 from swath_fe.geometry import KIND_DRY, station_sections
 from swath_fe.hydro.strips import StripSolution, solve_stations
 from swath_fe.cut_loads import Cut

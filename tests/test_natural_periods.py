@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swath_fe.analysis import AnalysisSettings, analyse, load_example
+from swath_fe.analysis import AnalysisSettings, analyse
+from swath_fe.config import load_example
 from swath_fe.generator import TABLE4
 from swath_fe.geometry import Hull
 from swath_fe.mass import MassConfig
