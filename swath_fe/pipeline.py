@@ -22,6 +22,7 @@ which imports it.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import datetime as _dt
 import json
 import logging
@@ -97,8 +98,6 @@ def read_load_case_target(config):
     scale = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "ft": 0.3048, "in": 0.0254}[lc.get("target_units", "m")]
     if scale != 1.0:
         # lengths in the mesh's unit: coordinates and shell thickness (sets, masses, density kept)
-        import dataclasses
-
         target = dataclasses.replace(target, points=target.points * scale,
                                      thickness=None if target.thickness is None else target.thickness * scale)
     return target
@@ -637,5 +636,8 @@ def run(config, out_dir, *, overrides: dict | None = None, inputs: RunInputs | N
         report.write_report(analysis, stage / "report.html", summary=doc, design_case=load_cases.design_picture,
                             title=f"swath-fe: {config.path.name}", extra_sections=extra_sections)
         write_text_atomic(stage / SUMMARY_NAME, json.dumps(doc, indent=2, allow_nan=False) + "\n")
+    if load_cases.manifest is not None:
+        # the staging directory is now out_dir: point at the file where it is
+        load_cases = dataclasses.replace(load_cases, manifest=out_dir / Path(load_cases.manifest).relative_to(stage))
     return RunResult(analysis=analysis, statistics=statistics, load_cases=load_cases, summary=doc, analysis_3d=a3,
                      out_dir=out_dir)

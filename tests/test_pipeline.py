@@ -1,0 +1,63 @@
+"""The run orchestrator (swath_fe.pipeline, issue 12 point 2): ``run(config)``
+is ``swath-fe run`` as a library call.  It returns what it wrote, prints
+nothing, and rejects a bad input before the analysis starts.
+
+The case is the shared fast run config of tests/helpers_cases.py (8 identical
+stations, 10 frequencies, one sea state)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from helpers_cases import make_case, write_twin_stl
+from swath_fe.config import load_config
+from swath_fe.pipeline import RUN_OUTPUTS, SUMMARY_NAME, InputError, RunResult, run
+
+
+@pytest.fixture(scope="module")
+def twin_stl(tmp_path_factory) -> Path:
+    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
+
+
+def test_run_returns_what_it_wrote_and_prints_nothing(tmp_path, twin_stl, capsys):
+    cfg = load_config(make_case(tmp_path, twin_stl, extra="[output]\nformats = ['hdf5']\n"))
+    out = tmp_path / "out"
+    calls = []
+    result = run(cfg, out, overrides={"workers": 1}, progress=lambda: (lambda done, total: calls.append((done, total))))
+    printed = capsys.readouterr()
+    assert printed.out == "" and printed.err == ""  # library code never prints
+    assert isinstance(result, RunResult) and result.out_dir == out
+    assert {p.name for p in out.iterdir()} == set(RUN_OUTPUTS)
+    on_disk = json.loads((out / SUMMARY_NAME).read_text())
+    assert on_disk == json.loads(json.dumps(result.summary))
+    # the statistics and load cases returned are the ones the summary reports
+    assert result.statistics.loads == result.summary["loads"]
+    assert result.statistics.sea_states == result.summary["sea_states"]
+    assert result.summary["frequencies"]["n"] == result.analysis.omega.size
+    assert result.summary["inputs"]["overrides"] == {"workers": 1}
+    assert result.load_cases.computed and Path(result.load_cases.manifest).is_file()
+    assert Path(result.load_cases.manifest).parent.parent == out
+    # the section solver reported its progress through the stage callback
+    assert calls and calls[-1][0] == calls[-1][1]
+    # the reported peak is the analysis' transfer function at the reported frequency
+    entry = result.summary["loads"]["crossdeck_midpoint"]["M"]
+    k = int(np.flatnonzero(result.analysis.omega == entry["omega_peak"])[0])
+    assert entry["peak"] == float(np.abs(result.analysis.loads.total("crossdeck_midpoint", "M"))[k])
+
+
+def test_a_bad_input_is_rejected_before_the_analysis(tmp_path, twin_stl, monkeypatch):
+    import swath_fe.analysis
+
+    def boom(*a, **k):
+        raise AssertionError("the analysis started before the inputs were checked")
+
+    monkeypatch.setattr(swath_fe.analysis, "analyse", boom)
+    cfg = load_config(make_case(tmp_path, twin_stl))
+    taken = tmp_path / "taken"
+    taken.write_text("a file, not a directory")
+    with pytest.raises(InputError, match="is a file, not a directory"):
+        run(cfg, taken)
