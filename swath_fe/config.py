@@ -109,18 +109,9 @@ class Config:
         return copy.deepcopy(self.data.get(name, {}))
 
     def hull(self):
-        """The hull mesh placed in the project axes.
-
-        Returns
-        -------
-        swath_fe.geometry.Hull
-
-        Raises
-        ------
-        ValueError
-            The mesh cannot be read or fails the geometry checks (the message
-            names the file).
-        """
+        """The :class:`swath_fe.geometry.Hull` of ``[hull]`` placed in the
+        project axes (:func:`hull_from_table`); a ValueError naming the config
+        and the file when the mesh cannot be read or fails the geometry checks."""
         try:
             return hull_from_table(self.data["hull"], file=self.hull_file, mass=self.data["mass"])
         except ValueError as exc:
