@@ -12,8 +12,9 @@ stations -> section hydrodynamics -> motions -> cut loads -> short-term
 statistics -> load cases -> ``DIR/summary.json``, schema
 ``schemas/summary.schema.json``), then prints the summary table; ``sections``
 plots with :func:`swath_fe.report.plot_stations`.  This module only parses,
-calls and prints: it imports the library's entry points (config, pipeline,
-geometry, report, exporters, sweep, files) inside its commands.
+calls and prints: it imports :mod:`swath_fe.pipeline` (light at import) and
+the other entry points (config, geometry, report, exporters, sweep, files)
+inside its commands.
 
 Errors are one line ``swath-fe: error: <message>`` on stderr.  Exit status:
 0 success; 2 the command line or an input (config, hull file) is wrong;
