@@ -30,8 +30,9 @@ variant is recorded with its error and does not stop the sweep.
 Hull-file variants are built by the config's hull-table builder
 (:func:`swath_fe.config.hull_from_table`), as a config's hull is.
 
-Imports: numpy, :mod:`swath_fe.files`, :mod:`swath_fe.procpool`, and inside the functions config, generator, geometry, analysis, mass and
-statistics; never pipeline or cli.
+Imports: numpy, :mod:`swath_fe.files`, :mod:`swath_fe.procpool`, and inside
+the functions config, generator, geometry, analysis, mass and statistics;
+never pipeline or cli.
 """
 
 from __future__ import annotations
