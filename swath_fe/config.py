@@ -27,9 +27,10 @@ Tables (see the schema for every key): ``[hull]``, ``[stations]``,
 the analysis' own default settings (scripts, tests, benchmarks).
 
 Imports: the standard library, numpy, jsonschema and :mod:`swath_fe.files` at
-the top; the stage modules whose objects the builders make (geometry,
-analysis, mass, roll_damping, spectra, loads, exporters) inside the builders,
-so that importing the config reads no stage.  Never pipeline or cli.
+the top; the modules whose objects the builders make or check (geometry,
+analysis, mass, roll_damping, statistics, conventions, loadcases.readers,
+exporters) inside the builders, so that importing the config reads no stage.
+Never pipeline or cli.
 """
 
 from __future__ import annotations

@@ -9,8 +9,8 @@ figure is a base64 PNG inside one HTML file (no external files).
 :func:`plot_stations` draws the ``swath-fe sections`` PNG of a hull's cuts.
 
 Imports: numpy, matplotlib (inside the figure functions), and of the package
-:mod:`swath_fe.files`, :mod:`swath_fe.geometry` (slicing), :mod:`swath_fe.spectra`
-and :mod:`swath_fe.statistics` (the irregular-sea figure); it draws the
+:mod:`swath_fe.files`, :mod:`swath_fe.geometry` (slicing) and
+:mod:`swath_fe.statistics` (the irregular-sea figure); it draws the
 analysis and summary objects it is given and never runs a solver stage.
 """
 
