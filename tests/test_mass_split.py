@@ -154,7 +154,8 @@ def test_catamaran_stations_have_no_strut_and_match_z_g():
 def test_catamaran_example_analyses():
     # examples/catamaran.toml failed in the mass split before ("no
     # surface-piercing station"); a coarse run of the same config
-    from swath_fe.analysis import analyse, load_example
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_example
 
     w = np.array([0.6, 1.1, 1.6])
     hull, st, mc, cfg = load_example(EXAMPLES / "catamaran.toml", omega=w, adapt=False, n_stations=12, workers=1)
