@@ -133,3 +133,22 @@ def test_no_pressure_above_the_waterline(swath4_3d):
     pts = np.array([[0.0, 8.0, 0.5], [10.0, -8.0, 2.0], [0.0, 8.0, -0.5]])
     p = pressure_at(a3.hydro, a3.motions.rao, pts)
     assert np.all(p[:, :2] == 0) and np.all(np.abs(p[:, 2]) > 0)
+
+
+def test_3d_analysis_answers_at_any_frequency(swath4_3d):
+    """Analysis3D.at: on its own frequencies it reproduces the analysis'
+    motions and cut loads (recomputed from the stored pressures); between
+    them it solves the frequency, and a second request reuses that solution."""
+    _, a3 = swath4_3d
+    r = a3.at(a3.omega[::-1])
+    assert r.on_grid
+    assert np.abs(r.motions.rao - a3.motions.rao[::-1]).max() <= 1e-12 * np.abs(a3.motions.rao).max()
+    assert np.abs(r.loads.integrated - a3.loads.integrated[:, ::-1]).max() <= 1e-12 * np.abs(a3.loads.integrated).max()
+    w = float(np.mean(a3.omega))
+    r1 = a3.at(w)
+    assert not r1.on_grid and r1.hydro.pressure.shape == (1, 7, a3.hydro.panels.n)
+    m = np.abs(r1.loads.total("crossdeck_midpoint", "M"))[0]
+    ends = np.abs(a3.loads.total("crossdeck_midpoint", "M"))
+    assert 0.3 * ends.min() < m < 3 * ends.max()
+    r2 = a3.at([w, a3.omega[0]])
+    assert r2.on_grid and np.array_equal(r2.hydro.pressure[0], r1.hydro.pressure[0])

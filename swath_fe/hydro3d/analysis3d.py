@@ -44,7 +44,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -336,10 +336,75 @@ class Analysis3D:
     seconds: float
     workers: int
     notes: tuple = ()
+    backend: object = None
+    # frequencies solved after the analysis (design waves, load cases): omega's bits -> HydroResult
+    _solved: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def lambda_over_b(self) -> np.ndarray:
         return 2 * np.pi * self.hydro.g / self.omega**2 / self.b_overall
+
+    def at(self, omega) -> Response3D:
+        """The 3D solution, motions and cut loads at any frequencies.
+
+        Frequencies of the analysis (to 1e-12 relative) are taken from it;
+        others are solved by the analysis' backend (one Capytaine solution
+        each, kept for later requests), with the same panels, mass model and
+        cuts.  Motions and cut loads are recomputed from the panel pressures
+        (:func:`solve_motions`, :func:`cut_loads_3d`), so an on-grid answer
+        equals the analysis' own.
+
+        Parameters
+        ----------
+        omega : float or (n,) float, rad/s, finite and > 0
+
+        Returns
+        -------
+        Response3D, in the order of ``omega``
+        """
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+        known = self.hydro
+        for h in self._solved.values():
+            known = known.merged(h)
+        near = np.abs(known.omega[None, :] - w[:, None]) <= 1e-12 * w[:, None]
+        missing = np.unique(w[~near.any(axis=1)])
+        if missing.size:
+            if self.backend is None:
+                raise ValueError(f"the 3D analysis has no backend to solve {missing.size} more frequencies")
+            LOG.info("3D backend: solving %d frequencies off the 3D grid", missing.size)
+            h = self.backend.solve(missing)
+            self._solved[missing.tobytes()] = h
+            known = known.merged(h)
+        idx = np.array([int(np.argmin(np.abs(known.omega - v))) for v in w])
+        hyd = replace(known, omega=known.omega[idx], added_mass=known.added_mass[idx], damping=known.damping[idx],
+                      excitation=known.excitation[idx], froude_krylov=known.froude_krylov[idx],
+                      pressure=known.pressure[idx], seconds=known.seconds[idx])
+        mot = solve_motions(hyd, self.mass)
+        loads = cut_loads_3d(hyd, self.mass, mot, self.loads.cuts)
+        return Response3D(w.copy(), hyd, mot, loads, not missing.size)
+
+
+@dataclass(frozen=True)
+class Response3D:
+    """A 3D analysis at given frequencies (what :meth:`Analysis3D.at` returns).
+
+    Attributes
+    ----------
+    omega : (n,) float, rad/s, in the order asked for
+    hydro : HydroResult at ``omega``
+    motions : Motions; ``rao`` (n, 5) complex, modes sway .. yaw
+    loads : CutLoads3D
+    on_grid : bool
+        Every frequency was one of the analysis' own.
+    """
+
+    omega: np.ndarray
+    hydro: HydroResult
+    motions: Motions
+    loads: CutLoads3D
+    on_grid: bool
 
 
 def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hull", workers: int | None = None,
@@ -388,4 +453,4 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
     loads = cut_loads_3d(res, ship, mot, cuts)
     return Analysis3D(hydro=res, mesh=getattr(backend, "mesh", None), mass=ship, motions=mot, loads=loads,
                       omega=res.omega, b_overall=overall_beam(hull), seconds=secs,
-                      workers=1 if workers is None else int(workers), notes=tuple(mot.notes))
+                      workers=1 if workers is None else int(workers), notes=tuple(mot.notes), backend=backend)
