@@ -231,7 +231,7 @@ def test_froude_krylov_swath4_both_backends_near_exact(swath4_hull, swath4_mesh)
 
     hull = swath4_hull
     w = np.sqrt(2 * np.pi * 9.81 / (np.geomspace(2, 20, 10) * 28.3464))
-    t = hull._wet().tris
+    t = hull.wetted_triangles
     nA = -0.5 * np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
     exact = 0
     for mid in ((t[:, 0] + t[:, 1]) / 2, (t[:, 1] + t[:, 2]) / 2, (t[:, 2] + t[:, 0]) / 2):

@@ -339,6 +339,12 @@ class Hull:
         self._cache["wet"] = wet
         return wet
 
+    @property
+    def wetted_triangles(self) -> np.ndarray:
+        """(k, 3, 3) float, m: the hull mesh clipped at the calm waterline z = 0, as
+        triangles (vertex, xyz); cached.  The 3D backend meshes and checks against it."""
+        return self._wet().tris
+
     def _signed_wet_volume(self) -> float:
         t = self._wet().tris
         n = 0.5 * np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])

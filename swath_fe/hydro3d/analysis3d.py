@@ -267,7 +267,7 @@ def cut_loads_3d(hydro: HydroResult, ship, motions: Motions, cuts) -> CutLoads3D
 # ---------------------------------------------------------------- pipeline
 def overall_beam(hull) -> float:
     """Maximum overall beam of the wetted hull (both demihulls), m."""
-    t = hull._wet().tris
+    t = hull.wetted_triangles
     return float(np.ptp(t[:, :, 1]))
 
 
