@@ -55,7 +55,8 @@ import numpy as np
 from .geometry import KIND_DRY, Hull, contour_girth, girth_panel_count, station_section, station_sections
 from .hydro.resonance import Resonance, find_resonances
 from .hydro.strips import StripSolution, solve_stations
-from .cut_loads import COMPONENTS, Cut, CutLoads, cut_loads
+from .conventions import COMPONENTS, frequency_of_wavelength, wavelength
+from .cut_loads import Cut, CutLoads, cut_loads
 from .mass import MassConfig, ShipMass, build_ship_mass, section_layout
 from .motions import Motions, solve_2d, solve_strip
 from .model2d import midship_index, model_inputs
@@ -420,7 +421,7 @@ class Analysis:
     @property
     def wavelength(self) -> np.ndarray:
         """(n_omega,) float, m."""
-        return 2 * np.pi * self.settings.g / self.omega**2
+        return wavelength(self.omega, self.settings.g)
 
     @property
     def lambda_over_bm(self) -> np.ndarray:
@@ -450,7 +451,7 @@ def demihull_max_beam(stations) -> float:
 def base_grid(b_m: float, settings: AnalysisSettings) -> np.ndarray:
     lo, hi = settings.lambda_over_bm
     lam = np.geomspace(hi, lo, settings.n_frequencies) * b_m
-    return np.sqrt(2 * np.pi * settings.g / lam)
+    return frequency_of_wavelength(lam, settings.g)
 
 
 def _sections(stations, n_panels):
@@ -732,10 +733,10 @@ def overall_beam(stations) -> float:
 def judged_frequencies(omega, stations, resonances, g: float = 9.81) -> np.ndarray:
     """(n_omega,) bool: wavelengths above 1.7 overall beams and farther than
     3 % from every reported gap resonance (the accuracy criterion's band)."""
-    lam = 2 * np.pi * g / np.asarray(omega) ** 2
+    lam = wavelength(np.asarray(omega), g)
     ok = lam > JUDGED_OVERALL_BEAMS * overall_beam(stations)
     for r in resonances:
-        lam_r = 2 * np.pi * g / r.location**2
+        lam_r = wavelength(r.location, g)
         ok &= np.abs(lam / lam_r - 1.0) > JUDGED_RESONANCE_BAND
     return ok
 
@@ -752,7 +753,7 @@ def estimated_accuracy(omega, stations, resonances, motions, loads, g: float = 9
     'wavelength_worst' (m)}
     """
     ok = judged_frequencies(omega, stations, resonances, g)
-    lam = 2 * np.pi * g / np.asarray(omega) ** 2
+    lam = wavelength(np.asarray(omega), g)
     items = [(f"{c.name}/{k}", loads.total(c.name, k), loads.error(c.name, k)) for c in loads.cuts for k in COMPONENTS]
     items += [(f"motion/{m}", motions[m], motions.error(m)) for m in motions.modes]
     out = {}

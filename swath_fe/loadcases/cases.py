@@ -32,6 +32,9 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+# the module, not its functions: ``wavelength`` is also a parameter name here
+from .. import conventions
+
 LOG = logging.getLogger(__name__)
 
 #: Points within this many half-widths (``-Im(pole)``) of a resonance of
@@ -99,7 +102,7 @@ class WaveCase:
 
     def wavelength(self, g: float = 9.81) -> float:
         """Deep-water wavelength 2 pi g / omega^2, m."""
-        return 2 * math.pi * g / self.omega**2
+        return conventions.wavelength(self.omega, g)
 
     def factor(self) -> complex:
         """``A exp(-i theta)``: multiply a transfer function by it and take the real part."""
@@ -125,7 +128,7 @@ def _omegas(omega, wavelength, g) -> np.ndarray:
     bad = ~np.isfinite(vals) | (vals <= 0)
     if bad.any():
         raise ValueError(f"{what} must be finite and > 0; {what}[{int(np.argmax(bad))}] = {vals[bad][0]!r}")
-    return vals if omega is not None else np.sqrt(2 * np.pi * g / vals)
+    return vals if omega is not None else conventions.frequency_of_wavelength(vals, g)
 
 
 def regular_cases(*, omega=None, wavelength=None, amplitude: float = 1.0, phases_deg: Sequence[float] = (0.0,),
@@ -162,7 +165,7 @@ def regular_cases(*, omega=None, wavelength=None, amplitude: float = 1.0, phases
     series = len(phases) > 1 if series is None else bool(series)
     out = []
     for w in w_all:
-        lam = 2 * math.pi * g / w**2
+        lam = conventions.wavelength(w, g)
         stem = name if w_all.size == 1 else f"{name}_w{_fmt(w)}"
         for p in phases:
             cname = stem if len(phases) == 1 else f"{stem}_p{_phase_label(p)}"
@@ -334,7 +337,7 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
     A = level_v / abs(X) if source != "unit_amplitude" else 1.0
     theta = math.degrees(math.atan2(X.imag, X.real)) % 360.0
     g = float(analysis.settings.g)
-    lam = 2 * math.pi * g / w_d**2
+    lam = conventions.wavelength(w_d, g)
     unit = "N m" if component == "M" else "N"
     name = name or f"design_{cut}_{component}"
     d = {
