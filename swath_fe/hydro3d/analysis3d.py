@@ -342,7 +342,7 @@ class Analysis3D:
 
     @property
     def lambda_over_b(self) -> np.ndarray:
-        return 2 * np.pi * self.hydro.g / self.omega**2 / self.b_overall
+        return wavelength(self.omega, self.hydro.g) / self.b_overall
 
     def at(self, omega) -> Response3D:
         """The 3D solution, motions and cut loads at any frequencies.

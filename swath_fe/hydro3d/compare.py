@@ -201,7 +201,7 @@ def figure_compare(analysis, a3: Analysis3D, cut: str = "crossdeck_midpoint") ->
     import matplotlib.pyplot as plt
 
     b = a3.b_overall
-    lam_s = 2 * np.pi * analysis.settings.g / analysis.omega**2 / b
+    lam_s = wavelength(analysis.omega, analysis.settings.g) / b
     lo, hi = a3.lambda_over_b.min(), a3.lambda_over_b.max()
     sel = (lam_s >= lo) & (lam_s <= hi)
     fig, axes = plt.subplots(2, 3, figsize=(12, 6.5))
