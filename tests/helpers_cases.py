@@ -21,7 +21,7 @@ n = 8
 n_panels = 30
 
 [mass]
-z_g = 0.0
+z_g = {z_g}
 
 [crossdeck]
 neutral_axis_height = 3.0
@@ -45,10 +45,10 @@ def write_twin_stl(path: Path) -> Path:
 
 
 def make_case(tmp_path: Path, twin_stl: Path, *, extra: str = "", hull_extra: str = "",
-              name: str = "twin.toml") -> Path:
+              name: str = "twin.toml", z_g: float = 0.0) -> Path:
     """A config ``name`` in ``tmp_path`` beside a copy of ``twin_stl``; ``extra`` is
-    appended after the sea state, ``hull_extra`` inside ``[hull]``."""
+    appended after the sea state, ``hull_extra`` inside ``[hull]``; ``z_g`` in m."""
     (tmp_path / "twin.stl").write_bytes(twin_stl.read_bytes())
     path = tmp_path / name
-    path.write_text(FAST_CASE_TOML.format(extra=extra, hull_extra=hull_extra), encoding="utf-8")
+    path.write_text(FAST_CASE_TOML.format(extra=extra, hull_extra=hull_extra, z_g=z_g), encoding="utf-8")
     return path

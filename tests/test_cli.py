@@ -10,9 +10,8 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-import trimesh
 
-from helpers_geometry import PrismaticTwin
+from helpers_cases import make_case as shared_make_case, write_twin_stl
 from swath_fe import __version__, cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -20,31 +19,9 @@ ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.toml") if "[hull]" in p.read_text())
 SUMMARY_SCHEMA = json.loads((ROOT / "schemas" / "summary.schema.json").read_text())
 
-# Fast settings: 8 identical stations (one distinct section), 30 panels,
-# 10 frequencies, no adaptation: about a second.
-CASE_TOML = """
-[hull]
-file = "twin.stl"
-twin = true
-
-[stations]
-n = 8
-n_panels = 30
-
-[mass]
-z_g = {z_g}
-
-[crossdeck]
-neutral_axis_height = 3.0
-
-[frequencies]
-n = 10
-adapt = false
-
-[[sea_states]]
-spectrum = "pierson-moskowitz"
-hs = 3.0
-
+# The shared fast case (helpers_cases: 8 identical stations, 30 panels, 10
+# frequencies, no adaptation; about a second) plus a second sea state and a reference.
+CLI_EXTRA = """
 [[sea_states]]
 spectrum = "jonswap"
 hs = 4.0
@@ -59,17 +36,11 @@ name = "prismatic twin"
 @pytest.fixture(scope="module")
 def twin_stl(tmp_path_factory) -> Path:
     """Prismatic twin hull (circular cylinders and struts, 40 m long) as an STL."""
-    path = tmp_path_factory.mktemp("hull") / "twin.stl"
-    v, f = PrismaticTwin(n_arc=32).mesh()
-    trimesh.Trimesh(v, f, process=False).export(path)
-    return path
+    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
 
 
 def make_case(tmp_path: Path, twin_stl: Path, *, z_g: float = 0.0, extra: str = "") -> Path:
-    (tmp_path / "twin.stl").write_bytes(twin_stl.read_bytes())
-    path = tmp_path / "twin.toml"
-    path.write_text(CASE_TOML.format(z_g=z_g) + extra, encoding="utf-8")
-    return path
+    return shared_make_case(tmp_path, twin_stl, z_g=z_g, extra=CLI_EXTRA + extra)
 
 
 def run_cli(capsys, *argv):
