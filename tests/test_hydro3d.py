@@ -372,18 +372,16 @@ def test_cli_run_compare_writes_both_backends(tmp_path, capsys):
     import json
 
     import jsonschema
-    import trimesh
 
     from swath_fe import cli
     from swath_fe.pipeline import SUMMARY_SCHEMA_PATH
 
     sys.path.insert(0, str(ROOT / "tests"))
-    from test_cli import CASE_TOML
+    from helpers_cases import write_twin_stl
+    from test_cli import make_case
 
-    v, f = PrismaticTwin(n_arc=32).mesh()
-    trimesh.Trimesh(v, f, process=False).export(tmp_path / "twin.stl")
-    cfg = tmp_path / "twin.toml"
-    cfg.write_text(CASE_TOML.format(z_g=0.0) + "\n[hydro]\npanels = 600\nn_frequencies = 4\n", encoding="utf-8")
+    stl = write_twin_stl(tmp_path / "hull.stl")
+    cfg = make_case(tmp_path, stl, extra="\n[hydro]\npanels = 600\nn_frequencies = 4\n")
     out = tmp_path / "out"
     code = cli.main(["run", str(cfg), "--out", str(out), "--workers", "1", "--compare", "-q"])
     _, err = capsys.readouterr()
