@@ -12,7 +12,10 @@ Its builders hand each stage the object it takes:
   :func:`hull_from_table`, the one hull-table builder, which the sweep's hull
   variants use too)
 * :meth:`Config.settings` -> :class:`swath_fe.analysis.AnalysisSettings`
-* :meth:`Config.mass` -> :class:`swath_fe.mass.MassConfig`
+  (through :func:`settings_from_tables` and its key map :data:`SETTING_KEYS`,
+  which the sweep's variants use too)
+* :meth:`Config.mass` -> :class:`swath_fe.mass.MassConfig` (:func:`mass_from_table`,
+  also the sweep's)
 * :meth:`Config.sea_states` -> tuple of :class:`swath_fe.statistics.SeaState`
 
 Every problem is one :class:`ValueError` whose message names the file, the key
@@ -58,7 +61,8 @@ if TYPE_CHECKING:  # annotations only; the statistics are imported when used
 LOG = logging.getLogger(__name__)
 
 __all__ = ["SCHEMA_PATH", "Config", "load_config", "config_schema", "validate_data", "key_path",
-           "check_value", "export_basename", "place_hull"]
+           "check_value", "export_basename", "place_hull", "hull_from_table", "SETTING_KEYS",
+           "tables_with_defaults", "settings_from_tables", "mass_from_table", "roll_damping_from_table"]
 
 #: The configuration schema (JSON Schema draft 2020-12).
 SCHEMA_PATH = schema_path("config.schema.json")
@@ -119,7 +123,7 @@ class Config:
             raise ValueError(f"{self.path}: {exc}") from None
 
     def settings(self, **overrides):
-        """The analysis settings.
+        """The analysis settings (:func:`settings_from_tables`).
 
         Parameters
         ----------
@@ -131,30 +135,7 @@ class Config:
         -------
         swath_fe.analysis.AnalysisSettings
         """
-        from swath_fe.analysis import AnalysisSettings
-
-        st, env, fr = self.data["stations"], self.data["environment"], self.data["frequencies"]
-        omega = fr.get("omega")
-        kw = dict(
-            neutral_axis_height=float(self.data["crossdeck"]["neutral_axis_height"]),
-            n_stations=int(st["n"]),
-            n_panels=int(st["n_panels"]),
-            richardson=bool(st["richardson"]),
-            tolerance=float(st["tolerance"]),
-            lambda_over_bm=tuple(float(v) for v in fr["lambda_over_bm"]),
-            n_frequencies=int(fr["n"]),
-            omega=None if omega is None else np.sort(np.asarray(omega, dtype=float)),
-            adapt=bool(fr["adapt"]),
-            gap_damping=float(fr["gap_damping"]),
-            rho=float(env["rho"]),
-            g=float(env["g"]),
-            roll_damping=self.roll_damping(),
-        )
-        hy = self.data.get("hydro", {})
-        kw.update(backend=str(hy.get("backend", "strip")), panels_3d=int(hy.get("panels", 3000)),
-                  compare=bool(hy.get("compare", False)))
-        kw.update(overrides)
-        return AnalysisSettings(**kw)
+        return settings_from_tables(self.data, **overrides)
 
     def roll_damping(self):
         """The viscous roll damping (table ``[roll_damping]``).
@@ -163,23 +144,16 @@ class Config:
         -------
         swath_fe.roll_damping.RollDampingConfig
         """
-        from swath_fe.roll_damping import RollDampingConfig
-
-        rd = self.data.get("roll_damping", {})
-        return RollDampingConfig(**{k: float(v) for k, v in rd.items()})
+        return roll_damping_from_table(self.data.get("roll_damping", {}))
 
     def mass(self):
-        """The mass data.
+        """The mass data (:func:`mass_from_table`).
 
         Returns
         -------
         swath_fe.mass.MassConfig
         """
-        from swath_fe.mass import MassConfig
-
-        m = self.data["mass"]
-        kw = {k: _opt_float(v) for k, v in m.items() if k != "allow_mass_mismatch"}
-        return MassConfig(allow_mass_mismatch=bool(m["allow_mass_mismatch"]), **kw)
+        return mass_from_table(self.data["mass"])
 
     def sea_states(self) -> tuple[SeaState, ...]:
         """The configured sea states (the schema's default: a few Pierson-Moskowitz seas).
@@ -194,6 +168,97 @@ class Config:
 
         g = float(self.data["environment"]["g"])
         return tuple(SeaState.from_parameters(entry, g=g) for entry in self.data["sea_states"])
+
+
+# --------------------------------------------------------------------------
+# Builders from config tables (the config's and the sweep variants' one route)
+# --------------------------------------------------------------------------
+#: Field of :class:`swath_fe.analysis.AnalysisSettings` -> (config key path,
+#: conversion).  The one mapping from config tables to the analysis settings:
+#: :meth:`Config.settings` and the sweep's variants (:mod:`swath_fe.sweep`,
+#: whose ``[sweep.settings]`` keys are these field names) both go through it.
+SETTING_KEYS = {
+    "neutral_axis_height": (("crossdeck", "neutral_axis_height"), float),
+    "n_stations": (("stations", "n"), int),
+    "n_panels": (("stations", "n_panels"), int),
+    "richardson": (("stations", "richardson"), bool),
+    "tolerance": (("stations", "tolerance"), float),
+    "lambda_over_bm": (("frequencies", "lambda_over_bm"), lambda v: tuple(float(x) for x in v)),
+    "n_frequencies": (("frequencies", "n"), int),
+    "omega": (("frequencies", "omega"), lambda v: np.sort(np.asarray(v, dtype=float))),
+    "adapt": (("frequencies", "adapt"), bool),
+    "gap_damping": (("frequencies", "gap_damping"), float),
+    "rho": (("environment", "rho"), float),
+    "g": (("environment", "g"), float),
+    "backend": (("hydro", "backend"), str),
+    "panels_3d": (("hydro", "panels"), int),
+    "compare": (("hydro", "compare"), bool),
+    "roll_damping": (("roll_damping",), lambda v: roll_damping_from_table(v)),
+}
+
+
+def tables_with_defaults(tables: Mapping[str, Any]) -> dict:
+    """A copy of some config tables with the schema's documented defaults filled in.
+
+    Unlike :func:`validate_data` it needs no ``[hull]`` (a sweep's generated
+    variants have no hull file) and validates nothing: the values were checked
+    where they were read (:func:`validate_data`, :func:`check_value`).
+    """
+    root = config_schema()
+    out = copy.deepcopy(dict(tables))
+    for name, sub in root.get("properties", {}).items():
+        sub_r = _resolve(sub, root)
+        if name not in out and sub_r.get("type") == "object":
+            out[name] = {}
+        if name in out:
+            out[name] = _fill_defaults(out[name], sub_r, root)
+    return out
+
+
+def settings_from_tables(data: Mapping[str, Any], **overrides):
+    """The analysis settings of validated config tables (:data:`SETTING_KEYS`).
+
+    Parameters
+    ----------
+    data : mapping
+        Config tables with their defaults filled in (:attr:`Config.data`, or
+        :func:`tables_with_defaults`).  A key that is absent (a ``null``
+        default: computed or detected) keeps the dataclass default.
+    **overrides
+        Fields of :class:`~swath_fe.analysis.AnalysisSettings` replacing the
+        tables' values (e.g. ``workers=1``).
+
+    Returns
+    -------
+    swath_fe.analysis.AnalysisSettings
+    """
+    from swath_fe.analysis import AnalysisSettings
+
+    kw = {}
+    for name, (key, convert) in SETTING_KEYS.items():
+        v = data
+        for part in key:
+            v = v.get(part) if isinstance(v, Mapping) else None
+        if v is not None:
+            kw[name] = convert(v)
+    kw.update(overrides)
+    return AnalysisSettings(**kw)
+
+
+def roll_damping_from_table(table: Mapping[str, Any]):
+    """:class:`swath_fe.roll_damping.RollDampingConfig` of a ``[roll_damping]`` table."""
+    from swath_fe.roll_damping import RollDampingConfig
+
+    return RollDampingConfig(**{k: float(v) for k, v in table.items()})
+
+
+def mass_from_table(table: Mapping[str, Any]):
+    """:class:`swath_fe.mass.MassConfig` of a ``[mass]`` table (defaults filled in)."""
+    from swath_fe.mass import MassConfig
+
+    kw = {k: _opt_float(v) for k, v in table.items() if k != "allow_mass_mismatch"}
+    return MassConfig(allow_mass_mismatch=bool(table.get("allow_mass_mismatch", False)), **kw)
+
 
 
 def hull_from_table(table: Mapping[str, Any], *, file=None, key: str = "hull", mass: Mapping[str, Any] | None = None):

@@ -149,7 +149,7 @@ def _half_seg(w: np.ndarray, a: np.ndarray) -> np.ndarray:
     return a * (r * np.sqrt(1 - r * r) + np.arcsin(r))
 
 
-def _exact_props(p: SwathParams, n: int = 20001) -> dict:
+def exact_properties(p: SwathParams, n: int = 20001) -> dict:
     """Demihull volume, side area, max section area, waterplane, LCB and LCF of the exact shape.
 
     The LCB and LCF are in m from mid-length (x forward); the strut is
@@ -206,7 +206,7 @@ def fit_swath(key: str) -> SwathParams:
         )
 
     def res(u: np.ndarray) -> list[float]:
-        pr = _exact_props(make(*u))
+        pr = exact_properties(make(*u))
         # trim: the centre of buoyancy over the centre of flotation (a ship
         # with LCG = LCB then floats level, and heave-pitch coupling by the
         # hydrostatics vanishes)
@@ -219,7 +219,7 @@ def fit_swath(key: str) -> SwathParams:
     if not (0 < sol[0] < L and 0 < sol[1] < L and sol[0] + sol[1] < L and 0 <= sol[2] < 1):
         raise RuntimeError(f"{key}: shape fit gave an impossible hull (L_n, L_t, e_z) = {tuple(sol)}; change SHAPE")
     p = make(float(sol[0]), float(sol[1]), float(sol[2]))
-    if not _exact_props(p)["fit_ok"]:
+    if not exact_properties(p)["fit_ok"]:
         raise RuntimeError(f"{key}: strut wider than the hull somewhere; change SHAPE")
     return p
 

@@ -15,7 +15,7 @@ hull files::
     [[sweep.hulls]]              # optional: hull files (placement as in a config)
     file = "other.stl"
     draft = 8.5
-    [sweep.settings]             # AnalysisSettings fields
+    [sweep.settings]             # AnalysisSettings fields that a config key sets
     n_stations = 24
     [[sweep.sea_states]]
     spectrum = "pierson-moskowitz"
@@ -27,8 +27,11 @@ variants are cached under ``<out>/cache/<hash>.json`` by a content hash of
 their inputs and the software version, so a rerun skips them; a failed
 variant is recorded with its error and does not stop the sweep.
 
-Hull-file variants are built by the config's hull-table builder
-(:func:`swath_fe.config.hull_from_table`), as a config's hull is.
+A variant is built by the config's builders, as a run is: its hull by the
+hull-table builder (:func:`swath_fe.config.hull_from_table`), its analysis
+settings and mass model from the config tables it maps to
+(:func:`variant_tables`, :func:`swath_fe.config.settings_from_tables`,
+:func:`swath_fe.config.mass_from_table`).
 
 Imports: numpy, :mod:`swath_fe.files`, :mod:`swath_fe.procpool`, and inside
 the functions config, generator, geometry, analysis, mass and statistics;
@@ -98,7 +101,6 @@ def load_sweep(path) -> SweepSpec:
     import tomllib
 
     from .generator import SwathParams
-    from .analysis import AnalysisSettings
 
     path = Path(path)
     try:
@@ -127,7 +129,7 @@ def load_sweep(path) -> SweepSpec:
     settings = sw.get("settings", {})
     if not isinstance(settings, dict):
         raise ValueError(f"{path}: sweep.settings must be a table, got {settings!r}")
-    _check_settings(settings, path, {f.name for f in fields(AnalysisSettings)})
+    _check_settings(settings, path)
     if "z_g" not in sw or "neutral_axis_height" not in sw:
         raise ValueError(f"{path}: sweep.z_g and sweep.neutral_axis_height are required (m above the waterline)")
     for k in ("z_g", "neutral_axis_height"):
@@ -182,18 +184,6 @@ def load_sweep(path) -> SweepSpec:
 
 _HULL_KEYS = {"file", "units", "scale", "translate", "draft", "twin"}
 
-#: sweep.settings key -> the config key whose schema (range, type) it shares.
-_SETTING_AS_CONFIG = {
-    "n_stations": ("stations", "n"),
-    "n_panels": ("stations", "n_panels"),
-    "n_frequencies": ("frequencies", "n"),
-    "lambda_over_bm": ("frequencies", "lambda_over_bm"),
-    "adapt": ("frequencies", "adapt"),
-    "gap_damping": ("frequencies", "gap_damping"),
-    "rho": ("environment", "rho"),
-    "g": ("environment", "g"),
-}
-
 _SEA_STATE_KEYS = {"spectrum", "hs", "tp", "gamma", "duration"}
 
 
@@ -201,19 +191,20 @@ def _is_number(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
-def _check_settings(settings: dict, path: Path, fields_: set) -> None:
-    """sweep.settings as strictly as a config: the same keys' schema ranges."""
-    from .config import check_value
+def _check_settings(settings: dict, path: Path) -> None:
+    """sweep.settings as strictly as a config: each key is an analysis-settings
+    field that a config key sets (:data:`swath_fe.config.SETTING_KEYS`), checked
+    against that key's schema (range, type)."""
+    from .config import SETTING_KEYS, check_value
 
-    allowed = fields_ - {"omega", "cuts", "neutral_axis_height", "workers"}
+    allowed = set(SETTING_KEYS) - {"omega", "neutral_axis_height"}
     for k, v in settings.items():
         if k == "workers":
             raise ValueError(f"{path}: sweep.settings.workers = {v!r}: each variant runs in one process; give the "
                              "number of parallel variants with `swath-fe sweep --workers N`")
         if k not in allowed:
             raise ValueError(f"{path}: unknown key sweep.settings.{k} (allowed: {sorted(allowed)})")
-        if k in _SETTING_AS_CONFIG:
-            check_value(v, _SETTING_AS_CONFIG[k], display=f"sweep.settings.{k}", source=str(path))
+        check_value(v, SETTING_KEYS[k][0], display=f"sweep.settings.{k}", source=str(path))
     lob = settings.get("lambda_over_bm")
     if lob is not None and not lob[0] < lob[1]:
         raise ValueError(f"{path}: sweep.settings.lambda_over_bm = {lob!r}: the minimum must be below the maximum")
@@ -260,6 +251,7 @@ def _check_sea_states(sea_states, path: Path) -> None:
 
 
 def _check_mass(mass, z_g: float, path: Path) -> None:
+    from .config import mass_from_table, tables_with_defaults
     from .mass import MassConfig
 
     if not isinstance(mass, dict):
@@ -269,9 +261,31 @@ def _check_mass(mass, z_g: float, path: Path) -> None:
         if k not in allowed:
             raise ValueError(f"{path}: unknown key sweep.mass.{k} (allowed: {sorted(allowed)}; z_g is sweep.z_g)")
     try:
-        MassConfig(z_g=z_g, **mass)
+        mass_from_table(tables_with_defaults({"mass": {"z_g": z_g, **mass}})["mass"])
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{path}: sweep.{exc}" if str(exc).startswith("mass.") else f"{path}: sweep.mass: {exc}") from None
+
+
+def variant_tables(variant: dict) -> dict:
+    """The config tables of one sweep variant, defaults filled in.
+
+    ``z_g``, ``mass``, ``neutral_axis_height`` and ``settings`` go where a
+    config would hold them (:data:`swath_fe.config.SETTING_KEYS`), so a
+    variant's analysis settings and mass model are built by the same
+    builders as a run's (:func:`swath_fe.config.settings_from_tables`,
+    :func:`swath_fe.config.mass_from_table`).
+    """
+    from .config import SETTING_KEYS, tables_with_defaults
+
+    t = {"crossdeck": {"neutral_axis_height": variant["neutral_axis_height"]},
+         "mass": {"z_g": variant["z_g"], **variant.get("mass", {})}}
+    for k, v in variant.get("settings", {}).items():
+        key = SETTING_KEYS[k][0]
+        node = t
+        for part in key[:-1]:
+            node = node.setdefault(part, {})
+        node[key[-1]] = v
+    return tables_with_defaults(t)
 
 
 def _hull_of(h: dict, *, key: str = "hull", mass: dict | None = None):
@@ -316,9 +330,9 @@ def evaluate_variant(variant: dict) -> dict:
     try:
         from dataclasses import replace
 
-        from .analysis import AnalysisSettings, analyse
+        from .analysis import analyse
+        from .config import mass_from_table, settings_from_tables
         from .geometry import Hull
-        from .mass import MassConfig
         from .statistics import SeaState, load_statistics
 
         if "hull" in variant:
@@ -329,8 +343,9 @@ def evaluate_variant(variant: dict) -> dict:
             p = replace(fit_swath(variant["base"]), **variant["parameters"])
             v, f = build_swath(p)
             hull = Hull.from_mesh(v, f, source=variant["name"])
-        st = AnalysisSettings(neutral_axis_height=variant["neutral_axis_height"], workers=1, **variant.get("settings", {}))
-        mc = MassConfig(z_g=variant["z_g"], **variant.get("mass", {}))
+        tables = variant_tables(variant)
+        st = settings_from_tables(tables, workers=1)
+        mc = mass_from_table(tables["mass"])
         a = analyse(hull, st, mc, source=variant["name"])
         res = {}
         lam = a.wavelength

@@ -12,13 +12,32 @@ import math
 import numpy as np
 
 
-def positive(name: str, value) -> float:
-    """``value`` as a float that is finite and > 0, else ValueError naming ``name``."""
+def positive(name: str, value, *, owner: str | None = None) -> float:
+    """``value`` as a float that is finite and > 0, else ValueError naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The input's name (``"rho"``, ``"hs"``).
+    value : any
+        The value to check.
+    owner : str, optional
+        The class or function the input belongs to (``"Jonswap"``).  With it
+        the message is ``"<owner>: <name> must be positive and finite, got
+        <name>=<value>"``, the form of the spectrum and pole checks, which
+        repeats the name beside the value because a spectrum has several
+        positive parameters; without it ``"<name> must be finite and > 0,
+        got <value>"``, the form of the solver's checks.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
+        if owner is not None:
+            raise ValueError(f"{owner}: {name} must be a positive finite number, got {value!r}") from None
         raise ValueError(f"{name} must be a positive number, got {value!r}") from None
     if not (math.isfinite(v) and v > 0):
+        if owner is not None:
+            raise ValueError(f"{owner}: {name} must be positive and finite, got {name}={value!r}")
         raise ValueError(f"{name} must be finite and > 0, got {value!r}")
     return v
 

@@ -94,3 +94,20 @@ def test_every_module_says_what_it_holds():
     missing = [name for name, path, _ in MODULES
                if not ast.get_docstring(ast.parse(path.read_text())) and path.stat().st_size > 200]
     assert not missing, f"modules without an opening docstring: {missing}"
+
+
+# The tests, examples and benchmarks use the library as a user does: through
+# its public names (a helper a test needs is public and documented).
+USERS = sorted(f for d in ("tests", "examples", "benchmarks") for f in (ROOT / d).rglob("*.py"))
+
+
+@pytest.mark.parametrize("path", USERS, ids=[str(f.relative_to(ROOT)) for f in USERS])
+def test_tests_examples_and_benchmarks_use_public_names(path):
+    bad = []
+    known = {m for m, _, _ in MODULES}
+    for mod, imported, line in _imports(path.stem, path, False):
+        if _private_module(mod) or (imported and imported.startswith("_") and imported not in ALLOWED_PRIVATE):
+            bad.append(f"line {line}: from {mod} import {imported}")
+        elif imported and f"{mod}.{imported}" in known and _private_module(f"{mod}.{imported}"):
+            bad.append(f"line {line}: imports private module {mod}.{imported}")
+    assert not bad, f"{path.relative_to(ROOT)}: " + "; ".join(bad)

@@ -15,7 +15,7 @@ import pytest
 
 import swath_fe.exporters as ex
 from swath_fe.loadcases import LoadCase, LoadCaseSet, TargetMesh
-from swath_fe.loadcases.mapping import _balance_acceleration
+from swath_fe.loadcases.mapping import balance_acceleration
 from swath_fe_plugins.fe_decks import connected_components, plan_supports
 from swath_fe_plugins.calculix import read_ccx_node_forces, read_ccx_reactions
 from conftest import ccx_or_skip
@@ -51,7 +51,7 @@ def wave_cases(mesh, *, balanced: bool, seed=1):
         p = np.where(c[:, 2] < 0, 1e4 * np.cos(1.3 * c[:, 1] - np.radians(ph)) * np.exp(0.5 * c[:, 2]) + 2e3, 0.0)
         fp = -(p[:, None] * mesh.face_vector_areas)
         if balanced:
-            a0, al = _balance_acceleration(mesh.points, m, np.zeros(3), fp.sum(axis=0),
+            a0, al = balance_acceleration(mesh.points, m, np.zeros(3), fp.sum(axis=0),
                                            np.cross(c, fp).sum(axis=0))
             F = -m[:, None] * (a0[None, :] + np.cross(al[None, :], mesh.points))
         else:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from swath_fe.generator import _exact_props, fit_swath
+from swath_fe.generator import exact_properties, fit_swath
 from swath_fe.geometry import Hull
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -38,5 +38,5 @@ def test_example_hull_is_trimmed_and_lcg_is_lcb(key):
 
 @pytest.mark.parametrize("key", ["swath_cva", "swath1", "swath4"])
 def test_generator_fit_puts_the_lcb_on_the_lcf(key):
-    pr = _exact_props(fit_swath(key))
+    pr = exact_properties(fit_swath(key))
     assert abs(pr["lcb"] - pr["lcf"]) < 1e-6 * fit_swath(key).length

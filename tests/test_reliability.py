@@ -503,12 +503,12 @@ def test_mass_transfer_outside_the_nodes_hull_is_the_least_squares_projection():
     reproduced exactly."""
     from scipy.optimize import nnls
 
-    from swath_fe.loadcases.mapping import _distribute_lp
+    from swath_fe.loadcases.mapping import distribute_lp
 
     g = np.linspace(0.0, 1.0, 9)
     nodes = np.array([(x, y, z) for x in g for y in g for z in (0.0, 0.25, 0.5)])  # 243 nodes, box 1 x 1 x 0.5
     pts = np.array([[0.3, 0.6, 2.0], [0.55, 0.45, 0.2], [1.5, 0.5, 0.25]])
-    W, err = _distribute_lp(pts, nodes)
+    W, err = distribute_lp(pts, nodes)
     W = W.toarray()
     np.testing.assert_allclose(W.sum(axis=1), 1.0, atol=1e-12)
     assert np.all(W >= 0)

@@ -769,7 +769,7 @@ class _NodeHull:
         return bool(np.max(self.eq[:, :3] @ p + self.eq[:, 3]) > tol)
 
 
-def _distribute_lp(points: np.ndarray, nodes: np.ndarray, *, k0: int = 16, k_max: int = 2048):
+def distribute_lp(points: np.ndarray, nodes: np.ndarray, *, k0: int = 16, k_max: int = 2048):
     """Weights that move point loads to mesh nodes preserving sum and first moment.
 
     For each point p the weights w_j >= 0 on nearby nodes satisfy ``sum w_j = 1`` and
@@ -858,7 +858,7 @@ def distribute_points(points: np.ndarray, nodes: np.ndarray, *, k0: int = 24):
     hull-only target) some are negative, which still keeps force and moment
     exact.  Where the nearest nodes do not span 3D (all on one plate), the
     constraints cannot all hold in closed form and those points fall back to
-    the non-negative linear programme of :func:`_distribute_lp`.
+    the non-negative linear programme of :func:`distribute_lp`.
 
     Returns
     -------
@@ -897,7 +897,7 @@ def distribute_points(points: np.ndarray, nodes: np.ndarray, *, k0: int = 24):
             err[idx] = ek
             bad[idx] = False
     if bad.any():
-        Wb, eb = _distribute_lp(points[bad], nodes)
+        Wb, eb = distribute_lp(points[bad], nodes)
         Wb = Wb.tolil()
         for r, i in enumerate(np.nonzero(bad)[0]):
             W.rows[i], W.data[i] = Wb.rows[r], Wb.data[r]
@@ -1106,8 +1106,28 @@ def _pre_balance(Fp, Mp, Fn, Mn) -> dict:
             "yardstick": "|pressure resultant| (force), |pressure moment about the reference point| (moment)"}
 
 
-def _balance_acceleration(points, m, ref, F_other, M_other):
-    """(a0, alpha) of the rigid body of nodal masses that cancels F_other, M_other."""
+def balance_acceleration(points, m, ref, F_other, M_other):
+    """The rigid-body acceleration of the nodal masses that cancels a load.
+
+    Parameters
+    ----------
+    points : (n, 3) float, m
+        Node positions.
+    m : (n,) float, kg
+        Nodal masses.
+    ref : (3,) float, m
+        Reference point of the moments.
+    F_other, M_other : (3,) float or complex, N and N m about ``ref``
+        The load to cancel (pressure plus the other inertia).
+
+    Returns
+    -------
+    a0 : (3,) m/s^2
+        Translational acceleration at ``ref``.
+    alpha : (3,) rad/s^2
+        Angular acceleration; the masses' inertia forces ``-m (a0 + alpha x d)``
+        then have resultant ``-F_other`` and moment ``-M_other``.
+    """
     d = points - ref
     Mt = float(m.sum())
     S1 = m @ d
@@ -1290,7 +1310,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
             fg = node_m[:, None] * gdyn[None, :]
             F_o = F_p + fg.sum(axis=0)
             M_o = M_p + np.cross(mesh.points - ref, fg).sum(axis=0)
-            a0, al = _balance_acceleration(mesh.points, node_m, ref, F_o, M_o)
+            a0, al = balance_acceleration(mesh.points, node_m, ref, F_o, M_o)
             d = mesh.points - ref
             F = fg - node_m[:, None] * (a0[None, :] + np.cross(al[None, :], d))
             definition["balance"] = {"applied": True, "method": "inertia relief (rigid-body acceleration of the "
@@ -1368,4 +1388,5 @@ def pressure_resultant_residual(case) -> tuple[float, float]:
 
 __all__ = ["pressure_transfer", "inertia_loads", "build_load_cases", "frequency_data", "FrequencyData",
            "hydro_mass_points", "distribute_points", "mesh_nodal_masses", "nodal_pressures", "check_orientation",
-           "pressure_resultant_residual", "wetted_skin", "MAPPING_RULE", "WaveCase"]
+           "pressure_resultant_residual", "wetted_skin", "MAPPING_RULE", "WaveCase", "balance_acceleration",
+           "distribute_lp"]

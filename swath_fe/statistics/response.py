@@ -10,8 +10,8 @@ terms, :func:`response_moments`, :func:`response_statistics` ->
 :class:`ResponseStatistics` (significant amplitude, Tz, bandwidth, most
 probable maxima) and :func:`significant_amplitude_vs_hs` -> :class:`HsSweep`.
 
-May import: numpy, scipy and :mod:`swath_fe.statistics.seastates` (the
-spectra).  It knows nothing of the ship: the cut loads of an analysis are
+May import: numpy, scipy, :mod:`swath_fe.validators` and
+:mod:`swath_fe.statistics.seastates` (the spectra).  It knows nothing of the ship: the cut loads of an analysis are
 combined with it in :mod:`swath_fe.statistics.cut_load_statistics`.
 
 Conventions
@@ -47,7 +47,9 @@ from typing import Any
 import numpy as np
 from scipy import interpolate
 
-from .seastates import WaveSpectrum, positive_parameter
+from swath_fe.validators import positive
+
+from .seastates import WaveSpectrum
 
 LOG = logging.getLogger(__name__)
 
@@ -109,8 +111,8 @@ class SpectralResonance:
     q_factor: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "omega", positive_parameter("SpectralResonance", "omega", self.omega))
-        object.__setattr__(self, "q_factor", positive_parameter("SpectralResonance", "q_factor", self.q_factor))
+        object.__setattr__(self, "omega", positive("omega", self.omega, owner="SpectralResonance"))
+        object.__setattr__(self, "q_factor", positive("q_factor", self.q_factor, owner="SpectralResonance"))
 
     @property
     def omega_p(self) -> complex:
@@ -577,7 +579,7 @@ def response_statistics(omega: Any, H: Any, spectrum: WaveSpectrum, *, resonance
     frac = (m0 - float(bg[0])) / m0 if m0 > 0.0 else 0.0
     n_cycles = mpm = mpm_ochi = None
     if duration is not None:
-        duration = positive_parameter("response_statistics", "duration", duration)
+        duration = positive("duration", duration, owner="response_statistics")
         n_cycles = duration / tz
         if not n_cycles > 1.0:
             raise ValueError(f"response_statistics: duration={duration!r} s must exceed Tz={tz!r} s")

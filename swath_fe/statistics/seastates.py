@@ -8,7 +8,8 @@ of the project: a spectrum, its parameters, a name and the exposure time of
 its extremes.  The config (``[[sea_states]]``), the sweep, the design wave and
 the statistics all use it.
 
-May import: numpy, scipy and :mod:`swath_fe.conventions` (the default g).
+May import: numpy, scipy, :mod:`swath_fe.conventions` (the default g) and
+:mod:`swath_fe.validators`.
 Nothing else of swath_fe: the response statistics
 (:mod:`swath_fe.statistics.response`) build on this module, not the reverse.
 
@@ -60,6 +61,7 @@ import numpy as np
 from scipy import integrate, special
 
 from swath_fe.conventions import G as G_DEFAULT
+from swath_fe.validators import positive
 
 __all__ = [
     "G_DEFAULT",
@@ -73,7 +75,6 @@ __all__ = [
     "SPECTRUM_KINDS",
     "make_spectrum",
     "SeaState",
-    "positive_parameter",
 ]
 
 #: Phillips constant of the Pierson-Moskowitz spectrum [PM64].
@@ -82,18 +83,6 @@ PM_ALPHA = 8.1e-3
 PM_BETA = 0.74
 #: Relative tolerance of the adaptive quadratures used for numerical moments.
 QUAD_EPSREL = 1e-12
-
-
-def positive_parameter(owner: str, name: str, value: Any) -> float:
-    """``value`` as a float, or ValueError naming ``owner`` and ``name`` when it is
-    not a finite number > 0 (the message format of every spectrum and pole check)."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{owner}: {name} must be a positive finite number, got {value!r}") from None
-    if not (math.isfinite(x) and x > 0.0):
-        raise ValueError(f"{owner}: {name} must be positive and finite, got {name}={value!r}")
-    return x
 
 
 # ---------------------------------------------------------------------------
@@ -293,14 +282,14 @@ class PiersonMoskowitz(_BretschneiderForm):
     g: float = G_DEFAULT
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "hs", positive_parameter("PiersonMoskowitz", "hs", self.hs))
-        object.__setattr__(self, "g", positive_parameter("PiersonMoskowitz", "g", self.g))
+        object.__setattr__(self, "hs", positive("hs", self.hs, owner="PiersonMoskowitz"))
+        object.__setattr__(self, "g", positive("g", self.g, owner="PiersonMoskowitz"))
 
     @classmethod
     def from_wind_speed(cls, u19_5: float, *, g: float = G_DEFAULT) -> PiersonMoskowitz:
         """Spectrum for the wind speed ``u19_5`` (m/s, at 19.5 m): ``Hs = 2 sqrt(alpha/beta) U^2 / g``."""
-        u = positive_parameter("PiersonMoskowitz.from_wind_speed", "u19_5", u19_5)
-        g = positive_parameter("PiersonMoskowitz.from_wind_speed", "g", g)
+        u = positive("u19_5", u19_5, owner="PiersonMoskowitz.from_wind_speed")
+        g = positive("g", g, owner="PiersonMoskowitz.from_wind_speed")
         return cls(2.0 * math.sqrt(PM_ALPHA / PM_BETA) * u * u / g, g=g)
 
     @property
@@ -352,19 +341,19 @@ class Bretschneider(_BretschneiderForm):
     tp: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "hs", positive_parameter("Bretschneider", "hs", self.hs))
-        object.__setattr__(self, "tp", positive_parameter("Bretschneider", "tp", self.tp))
+        object.__setattr__(self, "hs", positive("hs", self.hs, owner="Bretschneider"))
+        object.__setattr__(self, "tp", positive("tp", self.tp, owner="Bretschneider"))
 
     @classmethod
     def from_tz(cls, hs: float, tz: float) -> Bretschneider:
         """Spectrum from Hs (m) and the mean zero-crossing period Tz (s): ``Tp = Tz (pi/0.8)^{1/4}``."""
-        tz = positive_parameter("Bretschneider.from_tz", "tz", tz)
+        tz = positive("tz", tz, owner="Bretschneider.from_tz")
         return cls(hs, tz * (math.pi / 0.8) ** 0.25)
 
     @classmethod
     def from_t1(cls, hs: float, t1: float) -> Bretschneider:
         """Spectrum from Hs (m) and the mean period T1 (s) (ITTC): ``Tp = T1 Gamma(3/4) / 0.8^{1/4}``."""
-        t1 = positive_parameter("Bretschneider.from_t1", "t1", t1)
+        t1 = positive("t1", t1, owner="Bretschneider.from_t1")
         return cls(hs, t1 * special.gamma(0.75) / 0.8**0.25)
 
     @property
@@ -415,7 +404,7 @@ class Jonswap(WaveSpectrum):
 
     def __post_init__(self) -> None:
         for name in ("hs", "tp", "gamma", "sigma_a", "sigma_b"):
-            object.__setattr__(self, name, positive_parameter("Jonswap", name, getattr(self, name)))
+            object.__setattr__(self, name, positive(name, getattr(self, name), owner="Jonswap"))
         if self.gamma < 1.0:
             raise ValueError(f"Jonswap: gamma must be >= 1, got gamma={self.gamma!r}")
         object.__setattr__(self, "_norm", self._shape_moment(0))
