@@ -4,7 +4,9 @@
 checked before anything is computed (:func:`check_inputs`), then hull ->
 stations -> section hydrodynamics -> motions -> cut loads
 (:func:`swath_fe.analysis.analyse`), the optional 3D backend
-(:func:`run_3d`), the load-case stage (:func:`load_case_stage`), the
+(:func:`run_3d`), the load-case stage (:func:`load_case_stage`; its design
+wave and load cases come from the 3D backend with ``[hydro] backend =
+"capytaine"``, from the strip model otherwise, also under ``compare``), the
 short-term statistics of the loads (:func:`summary_statistics`) and the
 summary document (:func:`build_summary`, ``schemas/summary.schema.json``),
 written with ``results.h5`` and ``report.html`` into the output directory as
@@ -103,7 +105,8 @@ def read_load_case_target(config):
     return target
 
 
-def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=None) -> LoadCaseStageResult:
+def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=None,
+                    analysis_3d=None) -> LoadCaseStageResult:
     """The load-case stage: design wave -> phase set -> load cases -> exporters.
 
     From ``config.data["load_cases"]``: the design wave of the target response
@@ -124,6 +127,10 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=No
     target : swath_fe.loadcases.TargetMesh, optional
         The FE mesh already read by :func:`read_load_case_target` (default:
         read it here, or take the hull mesh).
+    analysis_3d : swath_fe.hydro3d.analysis3d.Analysis3D, optional
+        Given (``[hydro] backend = "capytaine"``): the design wave and the
+        load cases come from the 3D backend (model ``'3d'``) unless
+        ``load_cases.model`` asks for the report's 2D model.
 
     Returns
     -------
@@ -150,19 +157,23 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=No
     ss = sea_states[0] if level is None and sea_states else None
     import warnings
 
+    model = lc.get("model", "strip")
+    if analysis_3d is not None and model == "strip":
+        model = "3d"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # grid-energy notes are reported by the statistics already
-        design = design_wave(analysis, cut=cut, component=comp, level=level, sea_state=ss, model=lc.get("model", "strip"))
+        design = design_wave(analysis, cut=cut, component=comp, level=level, sea_state=ss, model=model,
+                             analysis_3d=analysis_3d)
     cases = [design] + phase_set(omega=design.omega, amplitude=design.amplitude, step_deg=lc.get("phase_step_deg", 30),
                                  g=analysis.settings.g, name="design_phase")
-    case_set = build_load_cases(analysis, target, cases, model=lc.get("model", "strip"), masses=lc.get("masses", "hydro"),
-                                balance=bool(lc.get("balance", True)))
+    case_set = build_load_cases(analysis, target, cases, model=model, masses=lc.get("masses", "hydro"),
+                                balance=bool(lc.get("balance", True)), analysis_3d=analysis_3d)
     report = export(case_set, out_dir / "loadcases", formats=formats, basename=export_basename(config))
     residuals = tuple({"case": c.name, **c.equilibrium.to_dict(), "balanced": bool(c.definition["balance"]["applied"]),
                        "pre_balance": dict(c.definition["balance"]["pre_balance"])} for c in case_set.cases)
     picture = (case_set.mesh, case_set.cases[0].face_pressure,
                f"design wave for {comp} at {cut}: omega {design.omega:.4g} rad/s, A {design.amplitude:.3g} m, "
-               f"phase {design.phase_deg:.0f} deg")
+               f"phase {design.phase_deg:.0f} deg" + (" (3D backend)" if model == "3d" else ""))
     return LoadCaseStageResult(computed=True, equilibrium_residuals=residuals, manifest=report.manifest,
                                design_picture=picture)
 
@@ -621,7 +632,9 @@ def run(config, out_dir, *, overrides: dict | None = None, inputs: RunInputs | N
     # replaces DIR in one rename: a run that fails or is killed on the way
     # leaves the previous output whole, never a mix of two runs.
     with staged_directory(out_dir) as stage:
-        load_cases = load_case_stage(analysis, config, stage, inputs.sea_states, target=inputs.target)
+        # backend = "capytaine": the design wave and the FE load cases are the 3D backend's
+        load_cases = load_case_stage(analysis, config, stage, inputs.sea_states, target=inputs.target,
+                                     analysis_3d=a3 if inputs.settings.backend == "capytaine" else None)
         statistics = summary_statistics(analysis, inputs.sea_states)
         doc = build_summary(analysis, config, sea_states=inputs.sea_states, load_cases=load_cases, out_dir=stage,
                             overrides=overrides, statistics=statistics)

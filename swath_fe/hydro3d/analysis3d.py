@@ -21,6 +21,18 @@ Equations of motion (modes 2..6): [-w^2 (M + A) - i w B + C] xi = F, with
 C = G - H.  The cut loads are then exactly balanced: the P and Q free bodies
 agree to round-off (a test), as in the strip model.
 
+Viscous roll damping (:func:`damp_roll_3d`): potential flow leaves the roll
+resonance almost undamped, so the strip model's cross-flow drag model of
+:mod:`swath_fe.roll_damping` is applied to the 3D panels: the drag pressure
+i w beta |n4| n4 xi4 (n4 = y n3 - z n2 of each panel's unit normal) on every
+panel, B2 = (1/4) rho C_D sum |n4|^3 dA over the wetted surface (the strip
+model's sum dx oint |n4|^3 dl, which it equals on strip panels), linearised
+per frequency on the 3D roll amplitude at the reference wave amplitude
+(:func:`swath_fe.roll_damping.linearise_regular`).  It is added to the roll
+radiation pressure and to the damping matrix, so the motions, the cut loads
+(still balanced) and the pressure mapped onto an FE mesh see the same damping.
+``Analysis3D.hydro`` stays the backend's potential-flow solution.
+
 Free-body cuts (theory.md section 4): P is the port side of the cut with its
 inertia, and the load is (V_P - V_Q) / 2.  The pressure part of P is every
 port panel for the midpoint and deck cuts, and the port panels below the cut
@@ -36,7 +48,8 @@ binned into the strip of its station; ``per_length`` is the bin's load over
 its width.
 
 May import numpy, the ground floor, :mod:`swath_fe.geometry`, :mod:`swath_fe.mass`,
-:mod:`swath_fe.motions`, :mod:`swath_fe.cut_loads` and the hydro3d modules.
+:mod:`swath_fe.motions`, :mod:`swath_fe.cut_loads`, :mod:`swath_fe.roll_damping`
+and the hydro3d modules.
 """
 
 from __future__ import annotations
@@ -53,6 +66,7 @@ from ..cut_loads import Cut, CutLoads
 from ..mass import MassConfig, build_ship_mass, section_layout
 from ..motions import (MODES_3D, Motions, coupled_periods, period_notes, uncoupled_periods, mode_shapes_2d,
                        transfer_matrix)
+from ..roll_damping import ROLL, critical_roll_damping, linear_b1, linearise_regular
 from .backend import MODES, POTENTIALS, HydroResult, generalized_normals, mode_shapes
 
 LOG = logging.getLogger(__name__)
@@ -116,6 +130,71 @@ def solve_motions(hydro: HydroResult, ship, *, extra_pitch_restoring: float = 0.
                    restoring=C, added_mass=hydro.added_mass, damping=hydro.damping, excitation=hydro.excitation,
                    length=float(np.sum(ship.dx)), coupled_natural_periods=coupled,
                    notes=period_notes(extra, extra_u))
+
+
+def roll_drag_shape(panels):
+    """Shape of the cross-flow drag pressure on 3D panels (the 3D form of
+    :func:`swath_fe.roll_damping.contour_roll_shape`).
+
+    Returns
+    -------
+    s : (n_panels,) float, m^2: |n4| n4, n4 = y n3 - z n2 of the unit normal
+        (into the body); the drag pressure per unit beta and unit roll motion
+        is i w s
+    D : (5, 5) float, m^4: damping per unit beta, modes 2..6; only the roll
+        column is nonzero, D[i, roll] = sum s n_i dA (generalized normals), and
+        D[roll, roll] = sum |n4|^3 dA
+    """
+    c, n = panels.centres, panels.normals
+    n4 = c[:, 1] * n[:, 2] - c[:, 2] * n[:, 1]
+    s = np.abs(n4) * n4
+    D = np.zeros((5, 5))
+    D[:, ROLL] = generalized_normals(c, n * panels.areas[:, None]).T @ s
+    return s, D
+
+
+def damp_roll_3d(hydro: HydroResult, ship, cfg, *, amplitude: float | None = None,
+                 extra_pitch_restoring: float = 0.0):
+    """The 3D solution with the viscous roll damping (module docstring).
+
+    Parameters
+    ----------
+    hydro : HydroResult (potential flow)
+    ship : ShipMass
+    cfg : RollDampingConfig or None (None or disabled: no damping)
+    amplitude : float, m, optional
+        Wave amplitude of the linearisation (default ``cfg.reference_amplitude``).
+    extra_pitch_restoring : float, N m
+        As in :func:`solve_motions`.
+
+    Returns
+    -------
+    (HydroResult, Linearisation or None)
+        The solution with i w beta |n4| n4 added to the roll pressure
+        (pressure[:, 4]) and beta D to the damping's roll column, beta (n_omega,)
+        per frequency; and the linearisation (``rao`` the damped motions,
+        ``b_crit`` the critical damping of the 3D uncoupled roll).  ``hydro``
+        itself and None when the damping is off.
+    """
+    if cfg is None or not cfg.enabled:
+        return hydro, None
+    rho, g = hydro.rho, hydro.g
+    M, G = mass_and_gravity(ship, g)
+    C = G - hydrostatic_matrix(hydro.panels, rho, g)
+    C[3, 3] += extra_pitch_restoring
+    w = hydro.omega
+    s, D = roll_drag_shape(hydro.panels)
+    Z0 = -(w**2)[:, None, None] * (M + hydro.added_mass) - 1j * w[:, None, None] * hydro.damping + C
+    b1 = linear_b1(cfg, M, hydro.added_mass, C, w)
+    amp = float(cfg.reference_amplitude if amplitude is None else amplitude)
+    lin = linearise_regular(cfg, Z0, hydro.excitation, D, w, rho=rho, amplitude=amp, b1=b1)
+    lin = replace(lin, b_crit=critical_roll_damping(M, hydro.added_mass, C, w))
+    p = hydro.pressure.copy()
+    p[:, 2 + ROLL, :] += 1j * (w * lin.beta)[:, None] * s[None, :]
+    B = hydro.damping.copy()
+    B[:, :, ROLL] += lin.beta[:, None] * D[None, :, ROLL]
+    info = dict(hydro.info, roll_damping={"b1": float(lin.b1), "b2": float(lin.b2), "amplitude": amp})
+    return replace(hydro, pressure=p, damping=B, info=info), lin
 
 
 @dataclass(frozen=True)
@@ -315,15 +394,21 @@ class Analysis3D:
     Attributes
     ----------
     hydro : HydroResult
+        The backend's potential-flow solution (no viscous roll pressure).
     mesh : PanelMesh
     mass : ShipMass
     motions : Motions
+        With the viscous roll damping (``roll_damping``), as are ``loads``.
     loads : CutLoads3D
     omega : (n_omega,) float, rad/s
     b_overall : float, m
     seconds : float
         Wall time of the 3D solution (all frequencies), s.
     workers : int
+    roll_damping : RollDampingConfig or None
+        The viscous roll damping applied (None: potential flow only).
+    roll_linearisation : Linearisation or None
+        Its regular-wave linearisation on the analysis' frequencies.
     """
 
     hydro: HydroResult
@@ -337,6 +422,8 @@ class Analysis3D:
     workers: int
     notes: tuple = ()
     backend: object = None
+    roll_damping: object = None
+    roll_linearisation: object = None
     # frequencies solved after the analysis (design waves, load cases): omega's bits -> HydroResult
     _solved: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
@@ -350,9 +437,11 @@ class Analysis3D:
         Frequencies of the analysis (to 1e-12 relative) are taken from it;
         others are solved by the analysis' backend (one Capytaine solution
         each, kept for later requests), with the same panels, mass model and
-        cuts.  Motions and cut loads are recomputed from the panel pressures
-        (:func:`solve_motions`, :func:`cut_loads_3d`), so an on-grid answer
-        equals the analysis' own.
+        cuts.  The viscous roll damping is linearised at these frequencies
+        (:func:`damp_roll_3d`, per frequency), and motions and cut loads are
+        recomputed from the panel pressures (:func:`solve_motions`,
+        :func:`cut_loads_3d`), so an on-grid answer equals the analysis' own
+        (to the linearisation's tolerance).
 
         Parameters
         ----------
@@ -381,9 +470,10 @@ class Analysis3D:
         hyd = replace(known, omega=known.omega[idx], added_mass=known.added_mass[idx], damping=known.damping[idx],
                       excitation=known.excitation[idx], froude_krylov=known.froude_krylov[idx],
                       pressure=known.pressure[idx], seconds=known.seconds[idx])
-        mot = solve_motions(hyd, self.mass)
-        loads = cut_loads_3d(hyd, self.mass, mot, self.loads.cuts)
-        return Response3D(w.copy(), hyd, mot, loads, not missing.size)
+        damped, _ = damp_roll_3d(hyd, self.mass, self.roll_damping)
+        mot = solve_motions(damped, self.mass)
+        loads = cut_loads_3d(damped, self.mass, mot, self.loads.cuts)
+        return Response3D(w.copy(), hyd, mot, loads, not missing.size, damped_hydro=damped)
 
 
 @dataclass(frozen=True)
@@ -393,11 +483,14 @@ class Response3D:
     Attributes
     ----------
     omega : (n,) float, rad/s, in the order asked for
-    hydro : HydroResult at ``omega``
+    hydro : HydroResult at ``omega`` (potential flow)
     motions : Motions; ``rao`` (n, 5) complex, modes sway .. yaw
     loads : CutLoads3D
     on_grid : bool
         Every frequency was one of the analysis' own.
+    damped_hydro : HydroResult or None
+        ``hydro`` with the viscous roll pressure and damping, which the
+        motions and loads come from (None: no damping).
     """
 
     omega: np.ndarray
@@ -405,10 +498,18 @@ class Response3D:
     motions: Motions
     loads: CutLoads3D
     on_grid: bool
+    damped_hydro: HydroResult | None = None
+
+    @property
+    def pressure_hydro(self) -> HydroResult:
+        """The solution whose pressures the motions and loads come from (for
+        the FE mapping): ``damped_hydro``, or ``hydro`` without damping."""
+        return self.hydro if self.damped_hydro is None else self.damped_hydro
 
 
 def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hull", workers: int | None = None,
-               scheduler=None, callback=None, cuts=None, ship=None, backend=None) -> Analysis3D:
+               scheduler=None, callback=None, cuts=None, ship=None, backend=None,
+               roll_damping="settings") -> Analysis3D:
     """The 3D path: panel mesh, Capytaine at ``omega``, motions, cut loads.
 
     Parameters
@@ -425,6 +526,9 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
         The strip analysis' mass model (default: built here the same way).
     backend : object with ``solve``, optional
         Default: :class:`~swath_fe.hydro3d.capytaine_backend.CapytaineBackend`.
+    roll_damping : RollDampingConfig or None
+        The viscous roll damping (default: ``settings.roll_damping``, the
+        strip model's); None: potential flow only.
     """
     from ..geometry import KIND_DRY
 
@@ -449,8 +553,12 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
     t0 = time.perf_counter()
     res = backend.solve(omega, workers=workers, scheduler=scheduler, callback=callback)
     secs = time.perf_counter() - t0
-    mot = solve_motions(res, ship)
-    loads = cut_loads_3d(res, ship, mot, cuts)
+    rd = getattr(settings, "roll_damping", None) if isinstance(roll_damping, str) and roll_damping == "settings" \
+        else roll_damping
+    damped, lin = damp_roll_3d(res, ship, rd)
+    mot = solve_motions(damped, ship)
+    loads = cut_loads_3d(damped, ship, mot, cuts)
     return Analysis3D(hydro=res, mesh=getattr(backend, "mesh", None), mass=ship, motions=mot, loads=loads,
                       omega=res.omega, b_overall=overall_beam(hull), seconds=secs,
-                      workers=1 if workers is None else int(workers), notes=tuple(mot.notes), backend=backend)
+                      workers=1 if workers is None else int(workers), notes=tuple(mot.notes), backend=backend,
+                      roll_damping=rd if lin is not None else None, roll_linearisation=lin)

@@ -76,8 +76,9 @@ def peak_table(analysis, a3: Analysis3D, *, lambda_max: float = PEAK_RANGE_MAX) 
     lambda_over_b_3d, ratio} for every cut and component, and for the sway,
     heave and roll RAOs (location 'motions'), over the 3D wavelengths up to
     ``lambda_max`` overall beams (the diffraction peak; the roll resonance
-    beyond it is undamped in potential flow and is compared by its natural
-    period instead).  Strip samples within ten half-widths of a 2D gap
+    beyond it is compared by its natural period instead: both models damp it
+    with the same viscous model, but its peak depends on how near a 3D
+    frequency falls to it).  Strip samples within ten half-widths of a 2D gap
     resonance are skipped."""
     b = a3.b_overall
     g = analysis.settings.g

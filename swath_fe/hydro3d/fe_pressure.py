@@ -31,6 +31,14 @@ import numpy as np
 
 from .backend import MODES, HydroResult
 
+#: One line for a load-case set's metadata: how :func:`pressure_at` maps the 3D pressures.
+MAPPING_RULE_3D = (
+    "3D panel solution: incident pressure analytic at the point; diffraction and radiation pressures of the "
+    "nearest 3D panel whose outward normal faces the point's way (piecewise constant, as the collocation "
+    "solution is); radiation weighted by the 3D motions (sway, heave, roll, pitch, yaw); hydrostatic "
+    "-rho g (xi3 + y xi4 - x xi5) at the point; zero above z = 0"
+)
+
 #: The parts of :func:`pressure_at` with ``components=True``.
 PRESSURE_PARTS_3D = ("incident", "diffraction") + MODES + ("hydrostatic",)
 _K_NEAREST = 12  # candidates for the normal test; a strut face has its own panels among them

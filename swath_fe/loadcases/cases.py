@@ -17,9 +17,18 @@ wavelength, amplitude, phase, and for design waves the target response, level, s
 state, duration and statistics), which the load cases and the exporters' manifest
 keep verbatim.
 
+Models: ``'strip'`` and ``'2d'`` are the strip analysis' own
+(:meth:`swath_fe.analysis.Analysis.at`); ``'3d'`` is a 3D backend's analysis
+(:class:`swath_fe.hydro3d.analysis3d.Analysis3D`, passed as ``analysis_3d``):
+its cut-load transfer functions on its own frequencies, and its answer at any
+other frequency (:meth:`~swath_fe.hydro3d.analysis3d.Analysis3D.at`, one more
+3D solution).
+
 Imports: numpy and, inside :func:`design_wave`, :mod:`swath_fe.statistics`; no
-sibling module (the transfer functions off the grid come from the analysis itself,
-:meth:`swath_fe.analysis.Analysis.at`).
+sibling module (the transfer functions off the grid come from the analyses
+themselves, :meth:`swath_fe.analysis.Analysis.at` and
+:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`, duck-typed: this module
+imports neither).
 """
 
 from __future__ import annotations
@@ -208,22 +217,44 @@ def phase_set(omega=None, wavelength=None, *, amplitude: float = 1.0, step_deg: 
 # --------------------------------------------------------------------------------------
 # Design waves
 # --------------------------------------------------------------------------------------
-def _loads_of(analysis, model: str):
+#: The models of the load cases: the strip analysis' two and a 3D backend's.
+LOAD_CASE_MODELS = ("strip", "2d", "3d")
+
+
+def check_load_case_model(model: str, analysis_3d=None) -> str:
+    """``model`` if it is one of :data:`LOAD_CASE_MODELS` (``'3d'`` with a 3D
+    analysis given), else ValueError."""
+    if model not in LOAD_CASE_MODELS:
+        raise ValueError(f"model must be one of {LOAD_CASE_MODELS}, got {model!r}")
+    if model == "3d" and analysis_3d is None:
+        raise ValueError("model '3d' needs the 3D backend's analysis (analysis_3d=Analysis3D, e.g. from "
+                         "swath_fe.hydro3d.compare.run_compare or [hydro] backend = \"capytaine\")")
+    return model
+
+
+def _loads_of(analysis, model: str, analysis_3d=None):
+    check_load_case_model(model, analysis_3d)
     if model == "strip":
         return analysis.loads
     if model == "2d":
         return analysis.loads_2d
-    raise ValueError(f"model must be 'strip' or '2d', got {model!r}")
+    return analysis_3d.loads
 
 
 def response_at(analysis, omega, *, cut: str = "crossdeck_midpoint", component: str = "M",
-                model: str = "strip") -> np.ndarray:
+                model: str = "strip", analysis_3d=None) -> np.ndarray:
     """(n,) complex: a cut load's transfer function at any frequencies, exactly.
 
     The analysis' answer at ``omega`` (:meth:`swath_fe.analysis.Analysis.at`,
     cached): off the grid the stations are solved at ``omega`` with the
-    analysis' settings and mass model, no interpolation in frequency.
+    analysis' settings and mass model, no interpolation in frequency.  With
+    ``model='3d'`` the 3D analysis' answer
+    (:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`: off its grid, one 3D
+    solution per frequency).
     """
+    check_load_case_model(model, analysis_3d)
+    if model == "3d":
+        return analysis_3d.at(omega).loads.total(cut, component)
     return analysis.at(omega, model=model).loads.total(cut, component)
 
 
@@ -248,7 +279,8 @@ def _peak(omega: np.ndarray, mag: np.ndarray, allowed: np.ndarray) -> tuple[floa
 
 def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "M", level: float | None = None,
                 sea_state=None, model: str = "strip", include_resonances: bool = False,
-                resonance_half_widths: float = RESONANCE_EXCLUSION_HALF_WIDTHS, name: str | None = None) -> WaveCase:
+                resonance_half_widths: float = RESONANCE_EXCLUSION_HALF_WIDTHS, name: str | None = None,
+                analysis_3d=None) -> WaveCase:
     """The regular wave that produces a target response level at its peak frequency.
 
     1. **Frequency**: the maximum of ``|H(omega)|`` of the cut load on the analysis'
@@ -258,13 +290,20 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
        are skipped: such peaks are real solutions of the 2D problem but are
        damped by 3D leakage and viscosity on a real ship (theory.md section 2), so
        a design wave on them would be grossly exaggerated.  Pass
-       ``include_resonances=True`` to search them too.
+       ``include_resonances=True`` to search them too.  With ``model='3d'``
+       the grid is the 3D analysis' and nothing is skipped: the gap
+       resonances are a 2D phenomenon (the 3D flow leaks round the strut
+       ends).
     2. **Transfer function** ``X = H(omega_d)``: computed exactly at the refined
        frequency by re-solving the stations (:func:`response_at`).
     3. **Amplitude** ``A = level / |X|``, with ``level`` a user value (N or N m), or
        the most probable maximum of the response in ``sea_state`` over its
        duration (:func:`swath_fe.statistics.load_statistics`); without either,
-       ``A = 1 m`` and the level is ``|X|``.
+       ``A = 1 m`` and the level is ``|X|``.  With ``model='3d'`` the most
+       probable maximum is of the 3D transfer function on the 3D grid
+       (:func:`swath_fe.statistics.response_statistics`; its roll damping is
+       the regular-wave linearisation, and the wave energy outside the 3D
+       grid is recorded as ``statistics.energy_outside_grid``).
     4. **Phase** ``theta = arg(X)`` (deg in [0, 360)): the response
        ``Re[A X exp(-i theta)]`` is then ``+A |X|``, its largest value.
 
@@ -277,11 +316,13 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
         Response level to reach, N or N m (> 0).
     sea_state : SeaState, optional
         Use the response's most probable maximum in this sea state instead.
-    model : {'strip', '2d'}
+    model : {'strip', '2d', '3d'}
     include_resonances : bool
     resonance_half_widths : float
     name : str, optional
         Default ``design_{cut}_{component}``.
+    analysis_3d : Analysis3D, optional
+        The 3D backend's analysis, for ``model='3d'``.
 
     Returns
     -------
@@ -291,13 +332,13 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
     """
     if level is not None and sea_state is not None:
         raise ValueError("give either level or sea_state, not both")
-    loads = _loads_of(analysis, model)
+    loads = _loads_of(analysis, model, analysis_3d)
     omega = np.asarray(loads.omega, dtype=float)
     H = loads.total(cut, component)  # raises on an unknown cut
     mag = np.abs(H)
     allowed = np.ones(omega.size, dtype=bool)
     excluded = []
-    if not include_resonances:
+    if not include_resonances and model != "3d":
         for r in analysis.resonances or ():
             hw = abs(float(r.half_width))
             near = np.abs(omega - float(r.omega)) <= resonance_half_widths * hw
@@ -306,7 +347,8 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
                                  "n_points": int(near.sum())})
             allowed &= ~near
     w_d, i_grid, refined = _peak(omega, mag, allowed)
-    X = complex(response_at(analysis, [w_d], cut=cut, component=component, model=model)[0]) if refined \
+    X = complex(response_at(analysis, [w_d], cut=cut, component=component, model=model,
+                            analysis_3d=analysis_3d)[0]) if refined \
         else complex(H[i_grid])
     if refined and abs(X) < mag[i_grid]:
         # The peak is not parabolic at this grid spacing: keep the (exact) grid maximum.
@@ -315,17 +357,26 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
     if abs(X) == 0:
         raise ValueError(f"the response {cut}/{component} is zero at its peak frequency {w_d:.6g} rad/s")
     stats = None
-    if sea_state is not None:
+    outside = None
+    if sea_state is not None and model == "3d":
+        from swath_fe.statistics import response_statistics
+
+        outside = float(sea_state.spectrum.energy_fraction_outside(omega[0], omega[-1]))
+        s = response_statistics(omega, H, sea_state.spectrum, duration=sea_state.duration)
+    elif sea_state is not None:
         from swath_fe.statistics import load_statistics
 
         st = load_statistics(analysis, [sea_state], cuts=(cut,), components=(component,), model=model)
         s = st[sea_state.label][cut][component]
+    if sea_state is not None:
         if s.mpm is None or not math.isfinite(s.mpm):
             raise ValueError(f"no most probable maximum of {cut}/{component} in {sea_state.label}")
         level_v = float(s.mpm)
         source = "most_probable_maximum"
         stats = {"m0": float(s.m0), "significant_amplitude": float(s.significant_amplitude), "tz": float(s.tz),
                  "n_cycles": None if s.n_cycles is None else float(s.n_cycles), "mpm": float(s.mpm)}
+        if outside is not None:
+            stats["energy_outside_grid"] = outside
     elif level is not None:
         level_v = float(level)
         if not (math.isfinite(level_v) and level_v > 0):
@@ -371,7 +422,22 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
             "excluded_resonances": excluded,
         },
     }
+    if model == "3d":
+        d["backend"] = str(analysis_3d.hydro.backend)
+        d["roll_damping"] = roll_damping_note(analysis_3d)
     return WaveCase(name, w_d, A, theta, d)
+
+
+def roll_damping_note(analysis_3d) -> dict:
+    """How a 3D analysis' roll is damped, for a case definition: the
+    viscous model's linearisation (``Analysis3D.roll_linearisation``) or
+    potential flow only."""
+    lin = getattr(analysis_3d, "roll_linearisation", None)
+    if lin is None:
+        return {"viscous": False, "note": "potential flow only: the 3D roll resonance is undamped"}
+    return {"viscous": True, "b1": float(lin.b1), "b2": float(lin.b2),
+            "rule": "cross-flow drag on the 3D panels, linearised per frequency on the 3D roll amplitude at the "
+                    "reference wave amplitude (swath_fe.hydro3d.analysis3d.damp_roll_3d)"}
 
 
 def as_case_list(cases) -> list[WaveCase]:
@@ -389,4 +455,4 @@ def as_case_list(cases) -> list[WaveCase]:
 
 
 __all__ = ["WaveCase", "regular_cases", "phase_set", "design_wave", "response_at", "PHASE_DEFINITION",
-           "RESONANCE_EXCLUSION_HALF_WIDTHS"]
+           "RESONANCE_EXCLUSION_HALF_WIDTHS", "LOAD_CASE_MODELS", "check_load_case_model", "roll_damping_note"]

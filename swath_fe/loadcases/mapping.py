@@ -51,8 +51,21 @@ default (they balance each other for a floating hull and an FE user usually has 
 in a separate still-water case); :func:`build_load_cases` adds both with
 ``include_static=True``.
 
+The 3D model (``model='3d'``, with a 3D backend's
+:class:`~swath_fe.hydro3d.analysis3d.Analysis3D` as ``analysis_3d``): the
+pressure is the 3D panel solution's at each point
+(:func:`swath_fe.hydro3d.fe_pressure.pressure_at`: the nearest panel facing the
+point's way for the diffraction and radiation pressures, the incident and
+hydrostatic parts exact at the point, zero above z = 0), with the 3D motions
+(modes 2..6, their roll viscously damped like the strip model's) for the
+radiation, hydrostatic and inertia terms; the inertia formula, the mass model
+(the strip analysis' mass elements, which the 3D motions are solved with), the
+balancing and the exporters are the same.  No mapping sections are cut: the
+3D panels cover the whole wetted hull.
+
 Imports: numpy/scipy, :mod:`swath_fe.analysis` (public names only: the
-analysis answers at any frequency), and its siblings :mod:`.cases` and
+analysis answers at any frequency), :mod:`swath_fe.hydro3d.fe_pressure` (the
+3D panel pressures at points), and its siblings :mod:`.cases` and
 :mod:`.container` (one way: neither imports this module).
 """
 
@@ -67,8 +80,9 @@ from typing import Any, Sequence
 import numpy as np
 
 from swath_fe.analysis import check_model
+from swath_fe.hydro3d.fe_pressure import MAPPING_RULE_3D, panel_of_points, pressure_at
 
-from .cases import WaveCase, as_case_list
+from .cases import WaveCase, as_case_list, check_load_case_model, roll_damping_note
 from .container import LoadCase, LoadCaseSet, TargetMesh
 
 LOG = logging.getLogger(__name__)
@@ -110,13 +124,17 @@ class FrequencyData:
     Attributes
     ----------
     omega : (n,) float, rad/s
-    model : 'strip' or '2d'
-    x : (n_st,) float, station positions, m
-    solutions : tuple of _Sol (identical sections share one object)
+    model : 'strip', '2d' or '3d'
+    x : (n_st,) float, station positions, m (empty for '3d')
+    solutions : tuple of _Sol (identical sections share one object; empty for '3d')
     rao : (n, 5) complex: (xi2, xi3, xi4, xi5, xi6); pitch and yaw are 0 in 2D
     loads : CutLoads or None
-    resolved : bool (the stations were re-solved)
+    resolved : bool (the stations, or the 3D frequencies, were re-solved)
     rho, g : float
+    hydro3d : HydroResult or None
+        '3d': the 3D panel solution at ``omega`` whose pressures the motions
+        and cut loads come from (with the viscous roll pressure when the roll
+        is damped).
     """
 
     omega: np.ndarray
@@ -128,6 +146,7 @@ class FrequencyData:
     resolved: bool
     rho: float
     g: float
+    hydro3d: Any = None
 
 
 def _shared_sols(solutions) -> tuple:
@@ -139,13 +158,24 @@ def _shared_sols(solutions) -> tuple:
     return tuple(cache[id(s)] for s in solutions)
 
 
-def frequency_data(analysis, omega=None, *, model: str = "strip", with_loads: bool = False) -> FrequencyData:
+def frequency_data(analysis, omega=None, *, model: str = "strip", with_loads: bool = False,
+                   analysis_3d=None) -> FrequencyData:
     """Section pressures, motions (and cut loads) of ``analysis`` at ``omega``.
 
     ``omega`` None means the analysis grid.  The answer is the analysis' own
     (:meth:`swath_fe.analysis.Analysis.at`, cached): on the grid the stored
     solutions, anywhere else the stations solved exactly (see the module docstring).
+    With ``model='3d'``: the 3D analysis' answer
+    (:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`; ``omega`` None means
+    its grid), its panel solution in ``hydro3d``.
     """
+    check_load_case_model(model, analysis_3d)
+    if model == "3d":
+        w = np.asarray(analysis_3d.omega, dtype=float).copy() if omega is None else omega
+        r = analysis_3d.at(w)
+        return FrequencyData(r.omega, model, np.zeros(0), (), np.asarray(r.motions.rao, dtype=complex),
+                             r.loads if with_loads else None, not r.on_grid, float(r.hydro.rho), float(r.hydro.g),
+                             hydro3d=r.pressure_hydro)
     check_model(model)
     st = analysis.settings
     w = np.asarray(analysis.omega, dtype=float).copy() if omega is None else omega
@@ -572,10 +602,35 @@ def with_mapping_sections(analysis, fd: FrequencyData, points: np.ndarray, norma
     return fd2, info
 
 
+def _pressure_3d(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool,
+                 max_distance: float | None, return_far: bool):
+    """The 3D model's :func:`_pressure`: the panel solution ``fd.hydro3d`` at the
+    points (:func:`swath_fe.hydro3d.fe_pressure.pressure_at`).  Far points are
+    wet points farther than three panel sizes from the centre of their panel;
+    ``max_distance`` is checked on that centre distance (an upper bound of the
+    distance to the panel)."""
+    out, far = pressure_at(fd.hydro3d, fd.rao, points, normals, components=components, return_far=True)
+    if max_distance is not None:
+        wet = np.flatnonzero(points[:, 2] <= 0.0)
+        if wet.size:
+            _, d = panel_of_points(fd.hydro3d, points[wet], None if normals is None else normals[wet])
+            j = int(np.argmax(d))
+            if d[j] > max_distance:
+                raise ValueError(f"target point {int(wet[j])} at {points[wet[j]].tolist()} lies {d[j]:.4g} m from "
+                                 f"the centre of its 3D panel (max_distance = {max_distance} m)")
+    if far.any() and not return_far:
+        LOG.warning("%d target points lie farther than three panel sizes from their 3D panel: the mesh does not "
+                    "follow the 3D panel mesh there", int(far.sum()))
+    return (out, far) if return_far else out
+
+
 def _pressure(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool = False,
               max_distance: float | None = None, return_far: bool = False):
     # return_far: also return the (n,) bool mask of the far points (see far_points), and do
     # not warn about them: the caller adds mapping sections there first.
+    if fd.hydro3d is not None:
+        return _pressure_3d(fd, points, normals, components=components, max_distance=max_distance,
+                            return_far=return_far)
     nw = fd.omega.size
     npt = points.shape[0]
     K = fd.omega**2 / fd.g
@@ -644,7 +699,7 @@ def _pressure(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None,
 
 
 def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str = "strip",
-                      components: bool = False, max_distance: float | None = None):
+                      components: bool = False, max_distance: float | None = None, analysis_3d=None):
     """Total linear hull pressure per unit wave amplitude at points on the hull.
 
     Parameters
@@ -657,12 +712,15 @@ def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str 
         docstring).
     omega : (n_omega,) float, rad/s, optional
         Default: the analysis grid; other frequencies are re-solved exactly.
-    model : {'strip', '2d'}
+    model : {'strip', '2d', '3d'}
     components : bool
         Also return the parts: ``{'incident', 'diffraction', 'sway', 'heave', 'roll',
-        'hydrostatic', 'total'}``, each (n_omega, n) complex.
+        'hydrostatic', 'total'}`` (and 'pitch', 'yaw' for '3d'), each (n_omega, n) complex.
     max_distance : float, m, optional
-        Raise if a wet point lies farther than this from the station contours.
+        Raise if a wet point lies farther than this from the station contours
+        ('3d': from the centre of its panel).
+    analysis_3d : Analysis3D, optional
+        The 3D backend's analysis, for ``model='3d'``.
 
     Returns
     -------
@@ -670,7 +728,7 @@ def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str 
         Positive pushes into the hull; zero at points with z > 0.  With
         ``components=True`` a tuple ``(total, parts)``.
     """
-    fd = frequency_data(analysis, omega, model=model)
+    fd = frequency_data(analysis, omega, model=model, analysis_3d=analysis_3d)
     pts = _as_points(points)
     nrm = None if normals is None else _as_points(normals, "normals")
     if nrm is not None and nrm.shape != pts.shape:
@@ -697,7 +755,8 @@ def _inertia(fd: FrequencyData, points: np.ndarray, masses: np.ndarray) -> np.nd
     return masses[None, :, None] * (w2 * s + gb[:, None, :])
 
 
-def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str = "strip") -> np.ndarray:
+def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str = "strip",
+                  analysis_3d=None) -> np.ndarray:
     """Nodal inertia and dynamic-gravity forces per unit wave amplitude.
 
     ``f = m (-a + g_b)`` with the rigid-body acceleration ``a = -omega^2 s`` at each
@@ -711,7 +770,9 @@ def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str 
     node_points : (n, 3) float, m
     node_masses : (n,) float, kg
     omega : (n_omega,) float, rad/s, optional (default: the analysis grid)
-    model : {'strip', '2d'}
+    model : {'strip', '2d', '3d'}
+    analysis_3d : Analysis3D, optional
+        The 3D backend's analysis, for ``model='3d'`` (its motions, modes 2..6).
 
     Returns
     -------
@@ -723,7 +784,7 @@ def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str 
         raise ValueError(f"node_masses has length {m.size} but node_points has {pts.shape[0]} rows")
     if not np.all(np.isfinite(m)) or np.any(m < 0):
         raise ValueError("node_masses must be finite and >= 0 kg")
-    return _inertia(frequency_data(analysis, omega, model=model), pts, m)
+    return _inertia(frequency_data(analysis, omega, model=model, analysis_3d=analysis_3d), pts, m)
 
 
 # --------------------------------------------------------------------------------------
@@ -1146,7 +1207,7 @@ def balance_acceleration(points, m, ref, F_other, M_other):
 def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip", masses: Any = "hydro",
                      balance: bool = True, nodal: bool = False, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
                      include_static: bool = False, fix_normals: bool = True, metadata: dict | None = None,
-                     wetted: Any = None):
+                     wetted: Any = None, analysis_3d=None):
     """Load cases on an FE target mesh from an analysis and wave cases.
 
     Parameters
@@ -1162,7 +1223,10 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         inward -> every face is reversed (``fix_normals``, recorded in the metadata
         as ``normals_flipped``; otherwise an error), mixed -> ValueError.
     cases : WaveCase or sequence of WaveCase
-    model : {'strip', '2d'}
+    model : {'strip', '2d', '3d'}
+        '3d': the pressures and motions of ``analysis_3d`` (see the module
+        docstring); the strip ``analysis`` still gives the orientation check
+        of the target against its station contours.
     masses : {'hydro', 'mesh'} or (n_nodes,) array
         ``'hydro'``: the analysis' mass model (section mass elements times strip
         widths) as point masses; their inertia and dynamic gravity forces, computed
@@ -1203,6 +1267,8 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         name, a boolean mask or face indices.  None (default): the mesh's cell set
         named ``wetted`` (any case) if it has one, else every face.  Only skin faces
         with a part below z = 0 are loaded (see :func:`wetted_skin`).
+    analysis_3d : Analysis3D, optional
+        The 3D backend's analysis, for ``model='3d'``.
 
     Returns
     -------
@@ -1212,7 +1278,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         frequencies.  With ``nodal=True``: ``(LoadCaseSet, {case name: (n_nodes,)
         nodal pressure})``.
     """
-    check_model(model)
+    check_load_case_model(model, analysis_3d)
     wave_cases = as_case_list(cases)
     if not isinstance(target, TargetMesh):
         raise TypeError(f"target must be a TargetMesh, got {type(target).__name__}")
@@ -1220,7 +1286,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     skin, skin_rule = wetted_skin(target, wetted)
     mesh, flipped, orient_info = _orient(analysis, target, fix_normals, skin=skin)
     omegas = np.unique(np.array([c.omega for c in wave_cases]))
-    fd = frequency_data(analysis, omegas, model=model)
+    fd = frequency_data(analysis, omegas, model=model, analysis_3d=analysis_3d)
     rho, g = fd.rho, fd.g
 
     # -- pressures: on the skin's quadrature points below the waterline -------------------
@@ -1231,10 +1297,17 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     # One projection of every point serves both the far-point test and the pressure;
     # only where extra mapping sections are needed (or far points remain) is it redone.
     pq, far = _pressure(fd, qp, normals[qf], return_far=True)  # (n_w, n_q)
-    fd_mapped, extra_sections = with_mapping_sections(analysis, fd, qp, normals[qf], far=far)
-    if fd_mapped is not fd or far.any():
-        pq = _pressure(fd_mapped, qp, normals[qf])
-    fd = fd_mapped
+    if model == "3d":
+        # the 3D panels cover the whole wetted hull: no sections to add
+        extra_sections = {"x": [], "far_before": int(far.sum()), "far_after": int(far.sum())}
+        if far.any():
+            LOG.warning("%d of %d target points lie farther than three panel sizes from their 3D panel",
+                        int(far.sum()), far.size)
+    else:
+        fd_mapped, extra_sections = with_mapping_sections(analysis, fd, qp, normals[qf], far=far)
+        if fd_mapped is not fd or far.any():
+            pq = _pressure(fd_mapped, qp, normals[qf])
+        fd = fd_mapped
     pq = np.where(qp[:, 2][None, :] <= 0.0, pq, 0.0)
     pf = np.zeros((omegas.size, mesh.n_faces), dtype=complex)
     for iw in range(omegas.size):
@@ -1248,7 +1321,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     # -- masses and inertia --------------------------------------------------------------
     mass_info: dict[str, Any] = {}
     if isinstance(masses, str) and masses == "hydro":
-        mp, mm = hydro_mass_points(analysis)
+        mp, mm = hydro_mass_points(analysis if model != "3d" else analysis_3d)
         W, err = distribute_points(mp, mesh.points)
         node_m = W.T @ mm
         fi_pts = _inertia(fd, mp, mm)  # (n_w, n_p, 3)
@@ -1331,7 +1404,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
             "include_static": bool(include_static),
             "reference_point": ref.tolist(),
             "motions": {k: {"re": float(fd.rao[iw, j].real), "im": float(fd.rao[iw, j].imag)}
-                        for j, k in enumerate(modes) if model == "strip" or j < 3},
+                        for j, k in enumerate(modes) if model != "2d" or j < 3},
             "frequency_source": "re-solved" if fd.resolved else "analysis grid",
         })
         out_cases.append(LoadCase(name=wc.name, definition=definition, face_pressure=p, nodal_force=F,
@@ -1360,6 +1433,15 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         "normals_flipped": bool(flipped),
         "orientation_check": {k: v for k, v in orient_info.items() if k != "inward_faces"},
     }
+    if model == "3d":
+        h3 = fd.hydro3d
+        meta["backend"] = str(h3.backend)
+        meta["pressure_mapping"] = MAPPING_RULE_3D
+        meta["inputs"]["n_panels_3d"] = int(h3.panels.n)
+        meta["inputs"]["mass_model"] = "the strip analysis' mass elements (the 3D motions are solved with them)"
+        meta["roll_damping"] = roll_damping_note(analysis_3d)
+        meta["far_points"] = {"n": int(far.sum()), "n_points": int(far.size),
+                              "rule": "wet points farther than three panel sizes from the centre of their panel"}
     if metadata:
         meta.update(metadata)
     case_set = LoadCaseSet(mesh=mesh, cases=tuple(out_cases), metadata=meta, reference_point=ref,
