@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers_geometry import PrismaticTwin, _mirror_ring
+from helpers_geometry import PrismaticTwin
 from swath_fe.geometry import Hull
 from swath_fe.geometry.meshing import MeshBuilder
 
@@ -65,7 +65,8 @@ def twin_target(nx: int = 41, ny: int = 6):
     xs = np.linspace(-TWIN.length / 2, TWIN.length / 2, nx)
     mb = MeshBuilder(merge_tol=1e-9)
     ring = TWIN.port_ring()
-    for r in (ring, _mirror_ring(ring)):
+    starboard = ring[::-1] * [-1.0, 1.0]  # mirrored in y, still counter-clockwise
+    for r in (ring, starboard):
         mb.loft(xs, [r] * nx)
         mb.cap(xs[0], r, outward=-1)
         mb.cap(xs[-1], r, outward=+1)
