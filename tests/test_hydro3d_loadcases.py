@@ -302,10 +302,14 @@ def test_calculix_reactions_of_a_3d_deck_equal_minus_the_applied_loads(twin_3d, 
     assert "nodes carry load: False" in deck
     reactions = read_ccx_reactions(tmp_path / "job.dat")
     assert sorted(reactions) == list(range(1, len(cs) + 1))
+    worst = 0.0
     for step, case in enumerate(cs.cases, start=1):
         eq = case.equilibrium
         P = float(np.linalg.norm(eq.pressure_force))
-        assert np.linalg.norm(reactions[step] + eq.residual_force) < 1e-6 * P, (case.name, reactions[step])
+        ratio = float(np.linalg.norm(reactions[step] + eq.residual_force)) / P
+        assert ratio < 1e-6, (case.name, reactions[step])
+        worst = max(worst, ratio)
+    print(f"ccx, {cs.mesh.n_faces} S3 shells, {len(cs)} steps: |R + F| / |P| <= {worst:.2e}")
 
 
 def _capytaine_case(tmp_path):
@@ -357,3 +361,4 @@ def test_backend_capytaine_without_capytaine_is_a_clear_input_error(tmp_path, mo
     with pytest.raises(InputError, match=r"pip install 'swath-fe\[3d\]'"):
         run(cfg, tmp_path / "out", overrides={"workers": 1})
     assert not (tmp_path / "out").exists()
+
