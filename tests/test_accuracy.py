@@ -46,7 +46,8 @@ def ref():
 
 @pytest.fixture(scope="module")
 def default(ref):
-    """The default solution (Richardson from 50 and 100 panels per body)."""
+    """The default solution (Richardson from 50 and 100 panels per body, the
+    three-level error estimate with 25)."""
     w = np.sqrt(2 * np.pi * ref["g"] / (ref["lam"] * ref["b"]))
     s = solve(Section(circle_strut(), mirror=True), w)
     pos = s.panels.positive_side
@@ -93,7 +94,7 @@ def _floor_error(x, r):
 def test_default_is_more_accurate_than_its_fine_level(ref, default, key):
     # The extrapolation removes the h^2 term: the default is several times
     # closer to the converged solution than its own 100-panel level, whose
-    # worst error (floor 10 %) is 4-13 %.
+    # worst error (floor 10 %) is 1.5-2.9 % (4-13 % with the previous, un-nested default).
     s, val, _ = default
     fine = s.levels[1]
     pos = fine.panels.positive_side
@@ -107,8 +108,6 @@ def test_default_is_more_accurate_than_its_fine_level(ref, default, key):
     assert np.median(e_x) < 0.25 * np.median(e_f), (key, np.median(e_x), np.median(e_f))
 
 
-@pytest.mark.xfail(strict=True, reason="issue 9, open: the demihull loads of the default panelling are 5.2 % off "
-                   "at lambda/B = 1.64 (4 % from the Q = 4e3 gap resonance); A, B and F within 2 %")
 def test_default_within_two_percent_of_converged(ref, default):
     _, val, _ = default
     n = ref["lam"].size
@@ -133,6 +132,117 @@ def test_extrapolated_resonance_locations(ref):
         # The estimate covers the actual error of the location.
         assert abs(r.omega_extrapolated - c["omega"]) <= 2 * r.omega_error
         assert abs(r.omega / c["omega"] - 1) > abs(r.omega_extrapolated / c["omega"] - 1)
+
+
+# -- the three-level estimate -------------------------------------------------------
+
+from swath_fe.hydro.richardson import EXTRAPOLANT_ORDER, combine, three_level_error  # noqa: E402
+
+
+def _levels(q_star, a, b, p_next):
+    """q(h) = q* + a h^2 + b h^p at h = 1, 2, 4 (fine, mid, coarsest)."""
+    return [q_star + a * h**2 + b * h**p_next for h in (1.0, 2.0, 4.0)]
+
+
+def test_three_level_estimate_is_exact_for_the_next_order_term():
+    # With q(h) = q* + a h^2 + b h^3 the extrapolant x(h) = q(h) + (q(h) -
+    # q(2h)) / 3 = q* - (4/3) b h^3 exactly, so |x_f - x_c| / (2^3 - 1) is
+    # its exact error: the estimate is exact when the next term has the
+    # order it assumes.
+    assert EXTRAPOLANT_ORDER == 3.0
+    rng = np.random.default_rng(9)
+    q_star = rng.normal(size=(7, 3)) + 1j * rng.normal(size=(7, 3))
+    a = rng.normal(size=(7, 3)) + 1j * rng.normal(size=(7, 3))
+    f, m, c = _levels(q_star, a, 0.05 * a, 3.0)
+    one = np.ones(7)
+    x_f = combine(f, m, one)[0]
+    e, p = three_level_error(f, m, c, one, one)
+    np.testing.assert_allclose(e, np.abs(x_f - q_star), rtol=1e-12)
+    assert 1.9 < p < 2.3  # the raw levels converge at order 2
+
+
+def test_three_level_estimate_falls_back_to_two_levels_where_not_asymptotic():
+    rng = np.random.default_rng(12)
+    q_star = rng.normal(size=(5, 2))
+    a = rng.normal(size=(5, 2))
+    f, m, c = _levels(q_star, a, 0.05 * a, 3.0)
+    one, w = np.ones(5), np.array([1.0, 0.5, 0.0, 1.0, 1.0])
+    # Near a pole (blend weight 0 for either pair) the estimate is the
+    # two-level one, there the whole level difference.
+    e, _ = three_level_error(f, m, c, w, one)
+    e2 = combine(f, m, w)[1]
+    assert np.array_equal(e[2], e2[2]) and np.array_equal(e2[2], np.abs(f - m)[2])
+    e_c, _ = three_level_error(f, m, c, one, w)
+    assert np.array_equal(e_c[2], combine(f, m, one)[1][2])
+    # Raw levels converging at first order (outside the order guard): the
+    # extrapolation's premise fails and the two-level estimate is returned.
+    f1, m1, c1 = (q_star + a * h for h in (1.0, 2.0, 4.0))
+    e1, p1 = three_level_error(f1, m1, c1, one, one)
+    assert p1 == pytest.approx(1.0) and np.array_equal(e1, combine(f1, m1, one)[1])
+
+
+def test_default_panelling_nests_its_three_levels():
+    sec = Section(circle_strut(), mirror=True)
+    assert sec.nests(2) and sec.nests(4) and not sec.nests(8)
+    for k in (2, 4):
+        lv = sec.coarsened(k)
+        # Exactly every k-th node of the fine panelling, body by body.
+        np.testing.assert_array_equal(lv.panels.start, sec.panels.start[::k])
+        assert [sum(c) for c in lv.edge_counts] == [sum(c) // k for c in sec.edge_counts]
+    s = solve(sec, omega_of_lam([2.0, 5.0]))
+    rich = s.options["richardson"]
+    assert (rich["fine_body_panels"], rich["coarse_body_panels"], rich["coarsest_body_panels"]) == (100, 50, 25)
+    assert s.estimate_level is not None and s.estimate_level.options["n_body_panels"] == 25
+    # The strip stations' rule (an explicit n_panels) does not nest: two
+    # levels and the two-level estimate, as before.
+    strip = Section(circle_strut(), mirror=True, n_panels=60)
+    assert not strip.nests(2)
+    s2 = solve(strip, omega_of_lam([2.0, 5.0]))
+    assert s2.estimate_level is None and "coarsest_body_panels" not in s2.options["richardson"]
+    assert solve(sec, omega_of_lam([2.0]), error_levels=2).estimate_level is None
+
+
+def omega_of_lam(lam, b=10.0, g=9.81):
+    return np.sqrt(2 * np.pi * g / (np.asarray(lam, dtype=float) * b))
+
+
+def test_three_level_solutions_merge_and_take_consistently():
+    sec = Section(circle_strut(), mirror=True)
+    w = omega_of_lam([8.0, 5.0, 3.0, 2.0, 1.3])  # ascending
+    full = solve(sec, w)
+    a, b = solve(sec, w[[0, 2, 4]]), solve(sec, w[[1, 3]])
+    m = a.merged(b)
+    np.testing.assert_array_equal(m.omega, full.omega)
+    for k, v in full.error.items():
+        np.testing.assert_allclose(m.error[k], v, rtol=1e-10, atol=1e-12 * np.abs(v).max(), err_msg=k)
+    pos = full.panels.positive_side
+    np.testing.assert_allclose(m.force_error(1, pos), full.force_error(1, pos), rtol=1e-10)
+    t = full.take([3, 1])
+    np.testing.assert_array_equal(t.estimate_level.omega, full.omega[[3, 1]])
+    np.testing.assert_array_equal(t.estimate_weight, full.estimate_weight[[3, 1]])
+    with pytest.raises(ValueError, match="three-level solution with a two-level one"):
+        a.merged(solve(sec, w[[1, 3]], error_levels=2))
+
+
+def test_the_third_level_makes_the_estimate_sharp(ref, default):
+    # Why three levels: the default extrapolant is so much better than its
+    # fine level that the two-level estimate (which measures the fine level's
+    # error) exceeds 20 x the actual error + 0.5 % of the maximum (measured
+    # 1.1-1.4 x that bound for A and F), while the three-level estimate stays
+    # below 0.11 x it for every quantity (test_error_estimate_is_honest...).
+    s, val, err = default
+    coarse, fine = s.levels
+    n = ref["lam"].size
+    j = ref["judged"]
+    worst2 = {}
+    for key in ("added_mass", "damping", "excitation"):
+        e2 = combine(getattr(fine, key), getattr(coarse, key), s.richardson_weight)[1]
+        r, x = _flat(ref[key], n)[j], _flat(val[key], n)[j]
+        scale, live = _live_scale(r)
+        floor = 20 * np.abs(x - r)[:, live] + 0.005 * scale[live]
+        worst2[key] = float(np.max(_flat(e2, n)[j][:, live] / floor))
+        assert np.max(_flat(err[key], n)[j][:, live] / floor) < 0.2, key
+    assert max(worst2.values()) > 1.0, worst2
 
 
 # -- strip runs: the estimate carried through motions and loads ------------------

@@ -196,7 +196,7 @@ def _demihull_loads(s):
 def test_default_panelling_within_one_percent_of_converged():
     lam = np.array([1.2, 2.5, 4.0, 7.0, 12.0, 18.0])
     w = omega_of(lam)
-    levels = [None, 200, 400]  # None: the default panelling, 100 per body
+    levels = [None, 200, 400]  # None: the default panelling, 100 per body (nested, square-root shares)
     res = []
     for n in levels:
         s = solve(Section(circle_strut(), mirror=True, n_panels=n), w)
@@ -206,7 +206,8 @@ def test_default_panelling_within_one_percent_of_converged():
             "excitation": s.excitation,
             "demihull_loads": _demihull_loads(s),
         })
-    assert Section(circle_strut(), mirror=True).panels.n == Section(circle_strut(), mirror=True, n_panels=100).panels.n
+    assert Section(circle_strut(), mirror=True).panels.n == Section(circle_strut(), mirror=True, n_panels=100,
+                                                                    level_multiple=4).panels.n
     for key in res[0]:
         f1, f2, f3 = (r[key] for r in res)
         # Observed order of the whole set, then a Richardson limit per entry
@@ -330,7 +331,7 @@ def test_panels_graded_toward_waterline_and_corners():
         assert np.min(np.hypot(*(nodes - b.vertices[c]).T)) < 1e-12
     assert L[0] < 0.5 * np.median(L) and L[-1] < 0.5 * np.median(L)
     # Algebraic grading: the end panels shrink faster than the mean size.
-    L2 = Section(circle_strut(), n_panels=200).panels.lengths
+    L2 = Section(circle_strut(), n_panels=200, level_multiple=4).panels.lengths  # the default rule, doubled
     assert L2[0] / L[0] < 0.45
 
 
@@ -350,6 +351,13 @@ def test_panels_graded_toward_waterline_and_corners():
         ([[0, 0], [np.nan, -1], [1, 0]], {}, r"vertex 1 is not finite.*nan"),
         ([[0, 0], [np.inf, -1], [1, 0]], {}, r"not finite.*inf"),
         ("abc", {}, "cannot be read"),
+        ([[0, 0], [0, -1], [1, -1], [1, 0]], {"edge_counts": [[4, 4, 4]]}, None),
+        ([[0, 0], [0, -1], [1, -1], [1, 0]], {"edge_counts": [[4, 4]]}, "contour 0 has 3 edges between corners, got 2"),
+        ([[0, 0], [0, -1], [1, -1], [1, 0]], {"edge_counts": [[4, 0, 4]]}, "integer >= 1, got 0"),
+        ([[0, 0], [0, -1], [1, -1], [1, 0]], {"edge_counts": [[4, 4, 4], [4]]}, "2 sequences given for 1 bodies"),
+        ([[0, 0], [0, -1], [1, -1], [1, 0]], {"edge_counts": [[4, 6, 4]], "level_multiple": 4},
+         "not all multiples of level_multiple 4"),
+        ([[0, 0], [0, -1], [1, -1], [1, 0]], {"level_multiple": 0}, "level_multiple must be an integer >= 1, got 0"),
     ],
 )
 def test_bad_sections_raise_clear_errors(points, kw, match):
@@ -372,6 +380,7 @@ def test_bad_sections_raise_clear_errors(points, kw, match):
         (1.0, {"g": np.nan}, "g must be finite and > 0"),
         (1.0, {"gap_damping": -0.1}, "gap_damping must be finite and >= 0"),
         (1.0, {"formulation": "panel"}, "formulation must be"),
+        (1.0, {"error_levels": 4}, "error_levels must be 2 or 3, got 4"),
     ],
 )
 def test_bad_solver_input_raises_clear_errors(omega, kw, match):

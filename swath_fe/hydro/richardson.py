@@ -30,12 +30,39 @@ estimate.  On the benchmark twin the amplitude difference is 0.01-0.02 away
 from the resonances and 0.45 at one; the blend therefore acts only within a
 few tens of half-widths of a pole.
 
+Three levels (the default panelling): the two-level estimate above is
+that of the fine level, and the extrapolant is far better than its fine
+level (on the benchmark twin 5-10 times at 100 panels per body), so that
+estimate is too pessimistic to be useful.  With a third, coarsest level
+(a quarter of the panels, exactly nested, :meth:`Section.coarsened`) there
+are two extrapolants, x_f from (n/2, n) and x_c from (n/4, n/2).  Their
+error converges at the next order q of the expansion, so
+
+    e = |x_f - x_c| / (2^q - 1),   q = EXTRAPOLANT_ORDER = 3,
+
+estimates the error of x_f itself (:func:`three_level_error`).  q is
+measured: on the benchmark twin (nested levels 25 ... 400 panels per body,
+against tests/reference/twin_converged.json) the extrapolants' worst errors
+(floor 10 %) fall 2.7, 0.49, 0.056 % (orders 2.5 and 3.1) and their medians
+0.065, 0.0049, 0.0012 % (3.7, 2.0 at the reference's own error) from
+50/25 to 200/100 panels; q = 3 is the lower middle (a smaller q makes a
+larger estimate).  The estimate relies on the raw levels converging at
+``ORDER``: per quantity, the observed order log2(sum |q_m - q_c| / sum
+|q_f - q_m|) over the asymptotic frequencies must lie in ``ORDER_GUARD``
+(measured 1.90-2.10 for every quantity of the benchmark default), else the
+quantity falls back to the two-level estimate.  Near a resonance pole
+either pair may leave the asymptotic range (:func:`blend_weight`); there
+the estimate is blended to the two-level one with the weight w_f w_c, so
+it stays the whole level difference at a pole.
+
 The extrapolated :class:`SectionSolution` carries the extrapolated integrated
 quantities (added mass, damping, exciting forces, far-field amplitudes), the
 fine level's panels and pressures, its error estimates in ``error`` and the
 two raw levels in ``levels``, from which any other linear functional of the
 pressures (the cut loads of :mod:`swath_fe.cut_loads`, demihull forces) is
-extrapolated the same way (:func:`combine`).
+extrapolated the same way (:func:`combine`).  The coarsest level of a
+three-level solution is ``estimate_level`` (with its pair's blend weight
+``estimate_weight``): it enters the error estimates only, never the values.
 
 May import numpy only.
 """
@@ -47,6 +74,8 @@ from dataclasses import replace
 import numpy as np
 
 ORDER = 2.0
+EXTRAPOLANT_ORDER = 3.0
+ORDER_GUARD = (1.5, 2.5)
 R_LO = 0.08
 R_HI = 0.2
 
@@ -96,13 +125,57 @@ def combine(q_fine, q_coarse, weight, order: float = ORDER):
     return q_fine + (w * c) * d, np.abs(d) * (w * c + 1.0 - w)
 
 
+def observed_order(q_fine, q_mid, q_coarsest, asymptotic) -> float:
+    """log2(sum |q_m - q_c| / sum |q_f - q_m|) over the frequencies
+    ``asymptotic`` ((n_omega,) bool) and every entry: the observed
+    convergence order of the raw levels (2 for the solver's h^2 law); nan
+    when the differences vanish there."""
+    a = np.asarray(asymptotic, dtype=bool)
+    num = float(np.sum(np.abs(np.asarray(q_mid) - np.asarray(q_coarsest))[a]))
+    den = float(np.sum(np.abs(np.asarray(q_fine) - np.asarray(q_mid))[a]))
+    if not (num > 0 and den > 0):
+        return float("nan")
+    return float(np.log2(num / den))
+
+
+def three_level_error(q_fine, q_mid, q_coarsest, w_fine, w_coarse, order: float = ORDER):
+    """Error estimate of the extrapolant ``combine(q_fine, q_mid, w_fine)[0]``
+    from a third, coarsest level (see the module docstring).
+
+    Parameters
+    ----------
+    q_fine, q_mid, q_coarsest : (n_omega, ...) array
+        The quantity on the n, n/2 and n/4 panel levels (nested).
+    w_fine, w_coarse : (n_omega,) float
+        :func:`blend_weight` of the pairs (n/2, n) and (n/4, n/2).
+
+    Returns
+    -------
+    error : (n_omega, ...) float
+        t |x_f - x_c| / (2^q - 1) + (1 - t) e_2, t = w_f w_c, with e_2 the
+        two-level estimate of :func:`combine`; e_2 everywhere when the
+        observed order of the raw levels lies outside ``ORDER_GUARD``.
+    order_observed : float
+        :func:`observed_order` over the frequencies with t = 1.
+    """
+    x_f, e2 = combine(q_fine, q_mid, w_fine, order)
+    x_c, _ = combine(q_mid, q_coarsest, w_coarse, order)
+    t = np.asarray(w_fine, dtype=float) * np.asarray(w_coarse, dtype=float)
+    p = observed_order(q_fine, q_mid, q_coarsest, t >= 1.0)
+    if not (ORDER_GUARD[0] <= p <= ORDER_GUARD[1]):
+        return e2, p
+    t = t.reshape((-1,) + (1,) * (e2.ndim - 1))
+    e3 = np.abs(x_f - x_c) / (2.0**EXTRAPOLANT_ORDER - 1.0)
+    return t * e3 + (1.0 - t) * e2, p
+
+
 def error_factor(weight, order: float = ORDER) -> np.ndarray:
     """(n_omega,) float: error estimate per unit level difference, w / (2^p - 1) + 1 - w."""
     w = np.asarray(weight, dtype=float)
     return w * richardson_factor(order) + 1.0 - w
 
 
-def extrapolate(coarse, fine, order: float = ORDER):
+def extrapolate(coarse, fine, order: float = ORDER, coarsest=None):
     """Richardson-extrapolated solution of one section from two panel levels.
 
     Parameters
@@ -112,6 +185,9 @@ def extrapolate(coarse, fine, order: float = ORDER):
         panel size (:meth:`Section.coarsened`).
     order : float, default 2
         Convergence order of the solver.
+    coarsest : SectionSolution, optional
+        A third level with four times the panel size, nested in the others:
+        the error estimates are then those of :func:`three_level_error`.
 
     Returns
     -------
@@ -132,7 +208,19 @@ def extrapolate(coarse, fine, order: float = ORDER):
     opts = dict(fine.options)
     opts["richardson"] = {"order": float(order), "coarse_body_panels": int(coarse.options.get("n_body_panels", 0)),
                           "fine_body_panels": int(fine.options.get("n_body_panels", 0))}
-    return replace(fine, **vals, error=errs, levels=(coarse, fine), richardson_weight=w, options=opts)
+    extra = {}
+    if coarsest is not None:
+        if not np.array_equal(coarsest.omega, fine.omega):
+            raise ValueError("extrapolate: the coarsest level is on a different frequency grid")
+        wc = blend_weight(coarsest, coarse)
+        observed = {}
+        for name in EXTRAPOLATED:
+            errs[name], observed[name] = three_level_error(getattr(fine, name), getattr(coarse, name),
+                                                           getattr(coarsest, name), w, wc, order)
+        opts["richardson"].update(coarsest_body_panels=int(coarsest.options.get("n_body_panels", 0)),
+                                  extrapolant_order=EXTRAPOLANT_ORDER, observed_order=observed)
+        extra = dict(estimate_level=coarsest, estimate_weight=wc)
+    return replace(fine, **vals, error=errs, levels=(coarse, fine), richardson_weight=w, options=opts, **extra)
 
 
 def force_weights(panels) -> np.ndarray:

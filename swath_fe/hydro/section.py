@@ -25,6 +25,10 @@ TOL_DUPLICATE = 1e-12  # consecutive vertices closer than this are merged
 CORNER_ANGLE_DEG = 25.0  # turning angle above which a vertex is a corner
 DEFAULT_PANELS_PER_BODY = 100
 DEFAULT_GRADING = 0.5
+# The default panelling puts a multiple of this many panels on every edge, so
+# that the two coarser levels of the three-level error estimate (half and a
+# quarter of the panels, swath_fe.hydro.richardson) are exactly nested in it.
+LEVEL_MULTIPLE = 4
 
 
 @dataclass(frozen=True)
@@ -283,7 +287,10 @@ def _graded_params(n: int, grade_start: bool, grade_end: bool, grading: float) -
     return t
 
 
-def _panel_body(body: Body, n_target: int, grading: float, body_index: int) -> PanelSet:
+def _body_edges(body: Body) -> tuple[np.ndarray, list, list, np.ndarray, float]:
+    """Arc-length geometry of a body's contour: (s_vert, pts, edges, lengths,
+    total), with ``edges`` the (start, end) arc lengths between consecutive
+    break points (ends and corners)."""
     v = body.vertices
     closed = not body.surface_piercing
     pts = np.vstack([v, v[:1]]) if closed else v
@@ -303,10 +310,42 @@ def _panel_body(body: Body, n_target: int, grading: float, body_index: int) -> P
 
     edges = [(s_of(breaks[k]), s_of(breaks[k + 1])) for k in range(len(breaks) - 1)]
     lengths = np.array([b - a for a, b in edges])
+    return s_vert, pts, edges, lengths, total
+
+
+def _edge_counts(body: Body, n_target: int, multiple: int = 1) -> np.ndarray:
+    """(n_edges,) int: panels per edge, about ``n_target`` in all.
+
+    ``multiple`` 1 (an explicit ``n_panels`` or ``panel_size``, the strip
+    stations): shared in proportion to the edge lengths, at least three per
+    edge.
+
+    ``multiple`` > 1 (the nested default panelling): shared in proportion to
+    the square roots of the edge lengths, each count a multiple of
+    ``multiple`` and at least two multiples (so the coarsest nested level
+    keeps two panels per edge).  Why the square root: the discretisation
+    error concentrates at the edge ends (waterline, corners), where the
+    grading resolves the singular flow in proportion to the number of panels
+    on the edge, not to their size.  On the benchmark twin section
+    (:func:`swath_fe.hydro.shapes.circle_strut`) the extrapolated error next
+    to the gap resonances is set by the short strut faces alone: with 16
+    panels on each face it is 1.9 % whether the hull arc has 80 or 96, and
+    0.9, 0.4, 0.25 % with 20, 24, 28 strut panels (tests/test_accuracy.py).
+    Length shares give a face 13 % of the panels, square-root shares 23 %.
+    """
+    lengths = _body_edges(body)[3]
+    if multiple == 1:
+        raw = lengths / lengths.sum() * n_target
+        return np.maximum(3, np.round(raw).astype(int))
+    root = np.sqrt(lengths)
+    raw = root / root.sum() * n_target
+    return multiple * np.maximum(2, np.round(raw / multiple).astype(int))
+
+
+def _panel_body(body: Body, counts, grading: float, body_index: int) -> PanelSet:
+    s_vert, pts, edges, lengths, total = _body_edges(body)
+    closed = not body.surface_piercing
     graded = len(body.corners) > 0
-    # Share the panels by edge length, with at least three per edge.
-    raw = lengths / lengths.sum() * n_target
-    counts = np.maximum(3, np.round(raw).astype(int))
     s_nodes = []
     for (a, b), m in zip(edges, counts):
         t = _graded_params(int(m), graded, graded, grading)
@@ -363,10 +402,23 @@ class Section:
         The section is these bodies plus their mirror image in y = 0 (a twin
         hull).  The bodies must then lie entirely in y > 0.
     n_panels : int, optional
-        Target number of panels per body (default 100), shared among the edges
-        between corners by length.
+        Target number of panels per body, shared among the edges between
+        corners as ``level_multiple`` says.  Default: the nested default
+        panelling, :data:`DEFAULT_PANELS_PER_BODY` per body.
     panel_size : float, optional, m
         Target mean panel size instead of a count (overrides ``n_panels``).
+    level_multiple : int, optional
+        > 1: put a multiple of this many panels (at least two multiples) on
+        every edge, shared by the square roots of the edge lengths, so that
+        :meth:`coarsened` by any divisor of it is exactly nested in this
+        panelling (:meth:`nests`; the three-level error estimate of
+        :func:`swath_fe.hydro.solve` needs 4).  1: shared by edge length, at
+        least three per edge, not nested (the rule of the strip stations).
+        Default: :data:`LEVEL_MULTIPLE` (4) for the default panelling, 1
+        with ``n_panels`` or ``panel_size``.
+    edge_counts : sequence of sequences of int, optional
+        Panels on each edge (between consecutive corners, in contour order)
+        of each body, overriding ``n_panels`` and ``panel_size``.
     grading : float in [0, 2], default 0.5
         Panel refinement toward the waterline and the corners: panel sizes
         follow a power law of exponent 1 + grading away from each corner
@@ -393,6 +445,8 @@ class Section:
         grading: float = DEFAULT_GRADING,
         corner_angle: float = CORNER_ANGLE_DEG,
         lid_panels: int | None = None,
+        level_multiple: int | None = None,
+        edge_counts=None,
     ):
         contours = self._split_contours(points)
         arrays = [_as_contour(c, k) for k, c in enumerate(contours)]
@@ -423,23 +477,48 @@ class Section:
         self.n_panels = n_panels
         self.panel_size = panel_size
         self.lid_panels = lid_panels
+        if level_multiple is None:
+            default = n_panels is None and panel_size is None and edge_counts is None
+            level_multiple = LEVEL_MULTIPLE if default else 1
+        if int(level_multiple) != level_multiple or level_multiple < 1:
+            raise ValueError(f"level_multiple must be an integer >= 1, got {level_multiple!r}")
+        self.level_multiple = int(level_multiple)
+        self.edge_counts = self._check_edge_counts(edge_counts) if edge_counts is not None else tuple(
+            tuple(int(c) for c in _edge_counts(b, self._n_for(b), self.level_multiple)) for b in self.bodies)
+        if edge_counts is not None and any(c % self.level_multiple for cs in self.edge_counts for c in cs):
+            raise ValueError(f"edge_counts {self.edge_counts} are not all multiples of level_multiple "
+                             f"{self.level_multiple}")
         self.panels = self._make_panels()
         self.interior_lids = self._make_interior_lids()
+
+    def nests(self, factor: int) -> bool:
+        """True when :meth:`coarsened` by ``factor`` is exactly nested in this
+        panelling (every edge count divisible by it, :attr:`level_multiple`)."""
+        return self.level_multiple % int(factor) == 0
 
     def coarsened(self, factor: int = 2) -> "Section":
         """The same section with ``factor`` times fewer panels per body (at
         least 6), the same grading law and corners: the coarse level of a
         Richardson extrapolation (:func:`swath_fe.hydro.richardson.extrapolate`).
 
-        The panel nodes of the coarse level are (up to the rounding of the
-        per-edge counts) every ``factor``-th node of this one, so both levels
-        sample one mesh-density function and their difference follows the
-        solver's asymptotic h^2 error law.
+        When :meth:`nests` (the default panelling, for factors 2 and 4) every
+        edge gets exactly ``1 / factor`` of this section's panels, and with
+        the same grading law the coarse panel nodes are exactly every
+        ``factor``-th node of this one: the levels sample one mesh-density
+        function, so their differences follow the solver's asymptotic error
+        law term by term (:mod:`swath_fe.hydro.richardson`).  Otherwise the
+        coarse level re-shares ``n_panels / factor`` among the edges, which
+        matches this panelling only up to the rounding of the per-edge counts.
         """
         factor = int(factor)
         if factor < 1:
             raise ValueError(f"factor must be an integer >= 1, got {factor!r}")
         kw = dict(mirror=self.mirror, grading=self.grading, corner_angle=self.corner_angle, lid_panels=self.lid_panels)
+        if self.nests(factor):
+            counts = [[c // factor for c in cs] for cs in self.edge_counts]
+            return Section([b.vertices for b in self.bodies], level_multiple=self.level_multiple // factor,
+                           edge_counts=counts, **kw)
+        kw["level_multiple"] = 1
         if self.panel_size is not None:
             kw["panel_size"] = self.panel_size * factor
         else:
@@ -478,8 +557,24 @@ class Section:
         return int(self.n_panels or DEFAULT_PANELS_PER_BODY)
 
     def _make_panels(self) -> PanelSet:
-        sets = [_panel_body(b, self._n_for(b), self.grading, k) for k, b in enumerate(self.bodies)]
+        sets = [_panel_body(b, c, self.grading, k) for k, (b, c) in enumerate(zip(self.bodies, self.edge_counts))]
         return PanelSet.concat(sets)
+
+    def _check_edge_counts(self, edge_counts) -> tuple:
+        try:
+            counts = [[c for c in cs] for cs in edge_counts]
+        except TypeError:
+            raise ValueError(f"edge_counts must be one sequence of int per body, got {edge_counts!r}") from None
+        if len(counts) != len(self.bodies):
+            raise ValueError(f"edge_counts: {len(counts)} sequences given for {len(self.bodies)} bodies")
+        for k, (b, cs) in enumerate(zip(self.bodies, counts)):
+            n_edges = len(_body_edges(b)[2])
+            if len(cs) != n_edges:
+                raise ValueError(f"edge_counts: contour {k} has {n_edges} edges between corners, got {len(cs)} counts")
+            bad = [c for c in cs if not (isinstance(c, (int, np.integer)) and c >= 1)]
+            if bad:
+                raise ValueError(f"edge_counts: contour {k}: every count must be an integer >= 1, got {bad[0]!r}")
+        return tuple(tuple(int(c) for c in cs) for cs in counts)
 
     def _mean_panel_size(self) -> float:
         return float(np.mean(self.panels.lengths))

@@ -131,6 +131,13 @@ class SectionSolution:
     richardson_weight : (n_omega,) float or None
         1 where the levels were extrapolated, 0 where (near a resonance
         pole) the fine level is used; None for one level.
+    estimate_level : SectionSolution or None
+        For a three-level solution (a nested section, the default
+        panelling): the coarsest level (a quarter of the fine level's
+        panels), which enters the error estimates only; None otherwise.
+    estimate_weight : (n_omega,) float or None
+        :func:`~swath_fe.hydro.richardson.blend_weight` of the coarsest and
+        the coarse level; None without ``estimate_level``.
     """
 
     omega: np.ndarray
@@ -151,6 +158,8 @@ class SectionSolution:
     error: dict = field(default_factory=dict)
     levels: tuple = ()
     richardson_weight: np.ndarray | None = None
+    estimate_level: "SectionSolution | None" = None
+    estimate_weight: np.ndarray | None = None
 
     _PER_OMEGA = ("omega", "wavenumber", "added_mass", "damping", "excitation", "excitation_haskind",
                   "froude_krylov", "pressure", "radiated_amplitude", "diffraction_amplitude")
@@ -171,6 +180,11 @@ class SectionSolution:
             kw["levels"] = tuple(a.merged(b) for a, b in zip(self.levels, other.levels))
             kw["error"] = {k: np.concatenate([v, other.error[k]])[idx] for k, v in self.error.items()}
             kw["richardson_weight"] = np.concatenate([self.richardson_weight, other.richardson_weight])[idx]
+        if (self.estimate_level is None) != (other.estimate_level is None):
+            raise ValueError("merged: cannot merge a three-level solution with a two-level one")
+        if self.estimate_level is not None:
+            kw["estimate_level"] = self.estimate_level.merged(other.estimate_level)
+            kw["estimate_weight"] = np.concatenate([self.estimate_weight, other.estimate_weight])[idx]
         return replace(self, **kw)
 
     def take(self, indices) -> "SectionSolution":
@@ -185,6 +199,9 @@ class SectionSolution:
             kw["levels"] = tuple(lv.take(idx) for lv in self.levels)
             kw["error"] = {k: np.asarray(v)[idx] for k, v in self.error.items()}
             kw["richardson_weight"] = np.asarray(self.richardson_weight)[idx]
+        if self.estimate_level is not None:
+            kw["estimate_level"] = self.estimate_level.take(idx)
+            kw["estimate_weight"] = np.asarray(self.estimate_weight)[idx]
         return replace(self, **kw)
 
     @property
@@ -232,7 +249,8 @@ class SectionSolution:
 
     def force_error(self, which: int | str, mask: np.ndarray | None = None) -> np.ndarray:
         """(n_omega, 3) float: estimated absolute error of :meth:`force`
-        (Richardson estimate, see :mod:`swath_fe.hydro.richardson`).
+        (the Richardson estimate of :mod:`swath_fe.hydro.richardson`: from
+        three levels when the solution has an ``estimate_level``).
 
         Raises
         ------
@@ -244,16 +262,20 @@ class SectionSolution:
         if pair is None:
             raise ValueError("force_error: needs an extrapolated solution (solve(..., richardson=True)) and "
                              "mask None or panels.positive_side")
-        from .richardson import combine
+        from .richardson import combine, three_level_error
 
+        if self.estimate_level is not None:
+            (qc,) = self._level_forces(which, mask, (self.estimate_level,))
+            return three_level_error(pair[1], pair[0], qc, self.richardson_weight, self.estimate_weight)[0]
         return combine(pair[1], pair[0], self.richardson_weight)[1]
 
-    def _level_forces(self, which, mask):
+    def _level_forces(self, which, mask, levels=None):
+        levels = self.levels if levels is None else levels
         if mask is None:
-            return tuple(lv._force_one(which, None) for lv in self.levels)
+            return tuple(lv._force_one(which, None) for lv in levels)
         m = np.asarray(mask, dtype=bool)
         if m.shape == self.panels.positive_side.shape and np.array_equal(m, self.panels.positive_side):
-            return tuple(lv._force_one(which, lv.panels.positive_side) for lv in self.levels)
+            return tuple(lv._force_one(which, lv.panels.positive_side) for lv in levels)
         return None
 
     def _force_one(self, which, mask):
@@ -537,6 +559,7 @@ def solve(
     formulation: str = "potential",
     callback=None,
     richardson: bool = True,
+    error_levels: int = 3,
 ) -> SectionSolution:
     """Solve the radiation and diffraction problems of one section.
 
@@ -567,9 +590,16 @@ def solve(
         Also solve the section with twice the panel size
         (:meth:`Section.coarsened`) and return the Richardson extrapolation
         of the two levels with its error estimate
-        (:func:`swath_fe.hydro.richardson.extrapolate`; about 1.3 times the
-        cost of one level).  False: the single level of ``section``'s
-        panels.
+        (:func:`swath_fe.hydro.richardson.extrapolate`).  When the section
+        nests a level with four times the panel size (``section.nests(4)``,
+        the default panelling) and ``error_levels`` is 3, that level is
+        solved too, for the three-level error estimate of the extrapolant.
+        Cost: about 1.3 (two levels) and 1.45 (three) times one level.
+        False: the single level of ``section``'s panels.
+    error_levels : {3, 2}, default 3
+        2: skip the coarsest level and keep the two-level estimate (the strip
+        stations, whose motions and loads carry their own two-level estimate:
+        :func:`swath_fe.hydro.strips.solve_stations`).
 
     Returns
     -------
@@ -588,6 +618,8 @@ def solve(
         raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
     if formulation not in ("potential", "source"):
         raise ValueError(f"formulation must be 'potential' or 'source', got {formulation!r}")
+    if error_levels not in (2, 3):
+        raise ValueError(f"error_levels must be 2 or 3, got {error_levels!r}")
 
     if richardson:
         from .richardson import extrapolate
@@ -596,7 +628,8 @@ def solve(
                   richardson=False)
         coarse = solve(section.coarsened(2), w, **kw)
         fine = solve(section, w, callback=callback, **kw)  # progress counts the fine level
-        return extrapolate(coarse, fine)
+        coarsest = solve(section.coarsened(4), w, **kw) if (error_levels == 3 and section.nests(4)) else None
+        return extrapolate(coarse, fine, coarsest=coarsest)
     prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation=formulation)
     body = prob.body
     nb, ng = prob.nb, prob.ng

@@ -26,7 +26,8 @@ LOG = logging.getLogger(__name__)
 def section_key(section: Section) -> str:
     """Content hash of a section's geometry and panelling controls."""
     h = hashlib.sha1()
-    h.update(repr((section.mirror, section.n_panels, section.panel_size, section.grading, section.lid_panels)).encode())
+    h.update(repr((section.mirror, section.n_panels, section.panel_size, section.grading, section.lid_panels,
+                   section.level_multiple, section.edge_counts)).encode())
     for b in section.bodies:
         h.update(np.round(b.vertices, 9).tobytes())
     return h.hexdigest()
@@ -135,7 +136,8 @@ def solve_stations(
         ``callback(done, total)`` in section-frequency solutions, after each
         distinct section (progress bars over stations and frequencies).
     **solve_kw
-        Passed to :func:`swath_fe.hydro.solve` (rho, g, gap_damping, ...).
+        Passed to :func:`swath_fe.hydro.solve` (rho, g, gap_damping, ...;
+        ``error_levels`` defaults to 2 here).
 
     Returns
     -------
@@ -149,6 +151,10 @@ def solve_stations(
     if not sections:
         raise ValueError("solve_stations: no wet station to solve")
     omega = np.asarray(omega, dtype=float)
+    # The strip pipeline carries its own estimate from the two levels
+    # (swath_fe.analysis.discretisation_errors): the sections' coarsest
+    # level would be unused cost.
+    kw = {"error_levels": 2, **solve_kw}
     keys = [section_key(s) for s in sections]
     unique: dict[str, int] = {}
     for i, k in enumerate(keys):
@@ -164,12 +170,12 @@ def solve_stations(
     results: dict[str, SectionSolution] = {}
     if workers == 1 or len(todo) == 1:
         for n, (k, i) in enumerate(todo):
-            results[k] = solve(sections[i], omega, **solve_kw)
+            results[k] = solve(sections[i], omega, **kw)
             if callback:
                 callback((n + 1) * omega.size, len(todo) * omega.size)
     else:
         with process_pool(min(workers, len(todo))) as pool:
-            futs = pool.map(_solve_one, [(sections[i], omega, solve_kw) for _, i in todo], chunksize=max(1, len(todo) // (4 * workers)))
+            futs = pool.map(_solve_one, [(sections[i], omega, kw) for _, i in todo], chunksize=max(1, len(todo) // (4 * workers)))
             for n, ((k, _), res) in enumerate(zip(todo, futs)):
                 results[k] = res
                 if callback:
