@@ -118,8 +118,9 @@ def test_default_within_two_percent_of_converged(ref, default):
 
 def test_extrapolated_resonance_locations(ref):
     # The default finder extrapolates each resonance from 50 and 100 panels
-    # per body: within 0.05 % of the converged frequency (the single
-    # 100-panel level is 0.08-0.10 % off; wavelengths err twice as much).
+    # per body: within 0.05 % of the converged frequency (measured 0.002 %;
+    # the single 100-panel level is 0.026-0.038 % off, 0.08-0.10 % with the
+    # previous un-nested default; wavelengths err twice as much).
     # (The finder scans each reference resonance's +-1 % window here; the
     # whole band is scanned in test_resonance.py.)
     sec = Section(circle_strut(), mirror=True)

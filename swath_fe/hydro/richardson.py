@@ -1,4 +1,5 @@
-"""Two-level Richardson extrapolation of section solutions, and its error estimate.
+"""Richardson extrapolation of section solutions from two panel levels, and
+its two- or three-level error estimate.
 
 The potential formulation converges at second order in the panel size h
 (observed order 2.0-2.1 on the benchmark twin section for A, B, F and the
@@ -32,8 +33,9 @@ few tens of half-widths of a pole.
 
 Three levels (the default panelling): the two-level estimate above is
 that of the fine level, and the extrapolant is far better than its fine
-level (on the benchmark twin 5-10 times at 100 panels per body), so that
-estimate is too pessimistic to be useful.  With a third, coarsest level
+level (on the benchmark twin at the default panelling 6 times in the
+worst error and 35 times in the median), so that estimate is too
+pessimistic to be useful.  With a third, coarsest level
 (a quarter of the panels, exactly nested, :meth:`Section.coarsened`) there
 are two extrapolants, x_f from (n/2, n) and x_c from (n/4, n/2).  Their
 error converges at the next order q of the expansion, so
