@@ -19,8 +19,10 @@ its width; so do the poles of both models' equations of motion (heave, roll,
 pitch; :func:`motion_resonances`); then every reported response (the loads at
 every cut and component and every motion, of both models) is refined where
 it changes by more than 20 % between neighbouring points or peaks sharply
-(see :func:`refine_peaks`), and each motion resonance gets a point at the
-exact maximum of its peak, solving only the added frequencies.  The report's
+(see :func:`refine_peaks`), and each response's largest maximum and its
+maxima beside the motion resonances get points until their sampled heights
+are within 0.2 % of the tops that the samples around them predict
+(:func:`peak_vertices`), solving only the added frequencies.  The report's
 2D model (:func:`model_2d`, :mod:`swath_fe.model2d`) is the midship section
 (the station nearest the LCF among those within 2 % of the largest area)
 with the ship's mass and restoring per unit length over the length
@@ -668,21 +670,63 @@ def motion_resonances(motions: Motions, *, q_min: float = 2.0) -> list:
     return out
 
 
-def _peak_vertex(omega, mag, w0):
-    """Vertex of the parabola 1/|H|^2 through the three samples around the
-    sampled maximum nearest w0 (a Lorentzian peak's exact maximum), or None."""
-    i = int(np.argmin(np.abs(omega - w0)))
-    lo, hi = max(1, i - 3), min(omega.size - 2, i + 3)
-    if hi < lo:
-        return None
-    k = lo + int(np.argmax(mag[lo:hi + 1]))
-    if not (mag[k] >= mag[k - 1] and mag[k] >= mag[k + 1]) or mag[k] <= 0:
-        return None
-    c = np.polyfit(omega[k - 1:k + 2] - omega[k], 1.0 / np.maximum(mag[k - 1:k + 2], 1e-300) ** 2, 2)
-    if c[0] <= 0:
-        return None
-    v = omega[k] - c[1] / (2 * c[0])
-    return float(v) if omega[k - 1] < v < omega[k + 1] else None
+def peak_vertices(omega, mag, *, floor: float = 0.1, gain: float = 2e-3, exclude=(), near=None) -> list:
+    """Frequencies that would raise the sampled local maxima of |H| by more than ``gain``.
+
+    Around each sampled local maximum k of ``mag`` that reaches ``floor`` of its
+    largest value, 1/|H|^2 is fitted by the parabola through the samples k-1,
+    k, k+1 (exact for a Lorentzian peak, |H|^2 = a / ((w - w0)^2 + G^2), and a
+    good local model of any smooth maximum).  Its vertex predicts the peak's
+    frequency and height; where the predicted height exceeds the sampled one by
+    more than ``gain`` (relative), the vertex is returned: one more sample there
+    moves the sampled maximum onto the peak.  A peak whose samples already sit
+    within ``gain`` of its top gives nothing, so repeated calls stop.
+
+    Parameters
+    ----------
+    omega : (n,) float, rad/s, increasing and distinct
+    mag : (n,) float, |H| on ``omega``
+    floor : float
+        Only maxima of at least ``floor`` times max |H|.
+    gain : float
+        Relative height gain below which a peak counts as resolved.
+    exclude : iterable of (omega_0, half_width)
+        Frequency bands (within ten half-widths) left alone: the gap
+        resonances, which have their own points.
+    near : iterable of (omega_0, half_width), optional
+        Only the largest maximum and the maxima within four half-widths of
+        one of these (the motion resonances) are refined; None: every maximum.
+
+    Returns
+    -------
+    list of float, rad/s
+    """
+    omega = np.asarray(omega, dtype=float)
+    mag = np.asarray(mag, dtype=float)
+    out = []
+    if omega.size < 3:
+        return out
+    top = float(mag.max())
+    k_top = int(np.argmax(mag))
+    for k in range(1, omega.size - 1):
+        m = mag[k]
+        if not (m >= mag[k - 1] and m >= mag[k + 1]) or m < floor * top or m <= 0:
+            continue
+        if any(abs(omega[k] - w0) < 10 * hw for w0, hw in exclude):
+            continue
+        if near is not None and k != k_top and not any(abs(omega[k] - w0) < 4 * hw for w0, hw in near):
+            continue
+        x = omega[k - 1:k + 2] - omega[k]
+        c = np.polyfit(x, 1.0 / np.maximum(mag[k - 1:k + 2], 1e-300) ** 2, 2)
+        if c[0] <= 0:
+            continue
+        v = -c[1] / (2 * c[0])
+        low = c[2] - c[1] ** 2 / (4 * c[0])  # the parabola's minimum: 1 / peak^2
+        if not (x[0] < v < x[2]) or low <= 0:
+            continue
+        if 1.0 / math.sqrt(low) > (1.0 + gain) * m:
+            out.append(float(omega[k] + v))
+    return out
 
 
 def _scored_candidates(omega, response, *, jump: float = 0.2):
@@ -707,6 +751,8 @@ def _scored_candidates(omega, response, *, jump: float = 0.2):
 MOTION_RESONANCE_POINTS = np.array([-2.0, -1.0, 0.0, 1.0, 2.0])  # in half-widths
 REFINE_PASSES = 3
 MAX_NEW_PER_PASS = 12
+PEAK_PASSES = 4  # vertex passes of step 3; each one at most halves a peak's height error (usually far more)
+PEAK_GAIN = 2e-3  # a sampled maximum within 0.2 % of its predicted top is resolved
 
 
 def _responses(mot, loads, mot2, loads2, cuts):
@@ -918,26 +964,28 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
                 new.append(w)
             if not add(new):
                 break
-        # 3. Each motion resonance peak at its exact maximum: the vertex of
-        # the Lorentzian through the samples around it.
-        for _ in range(3):  # the vertex of three samples is exact for a Lorentzian: repeat until on it
-          verts = []
-          for r in all_motion_resonances():
-            m = state["mot"] if r.model == "strip" else state["mot2"]
-            om = m.omega
-            L = state["loads"] if r.model == "strip" else state["loads2"]
-            # the motion's own peak, and those of the loads it drives (with
-            # viscous roll damping the refinement budget goes to the broad
-            # roll responses, so the loads' peaks need their own vertex)
-            curves = [np.abs(m[r.mode])] + [np.abs(L.total(c.name, k)) for c in settings.cuts for k in ("M", "V2", "V3")]
+        # 3. The peaks at their tops: for every reported response, its
+        # largest maximum and its maxima within four half-widths of a motion
+        # resonance get the vertex of the parabola in 1/|H|^2 through the
+        # samples around them, until none is more than PEAK_GAIN below its
+        # predicted top.  This takes the motion resonances' own peaks and the
+        # loads' maxima beside them (where a heave-driven load meets the
+        # diffraction part, its maximum sits a few half-widths off the pole),
+        # which step 2 leaves when they change by less than its 20 % between
+        # neighbours.  (Every maximum of every response would add about 150
+        # frequencies to SWATH 4's 197, most of them on short-wave ripples.)
+        gaps = [(r.omega, r.half_width) for r in resonances]
+        for _ in range(PEAK_PASSES):
+            om = state["strips"].omega
             uq = np.flatnonzero(np.diff(om, prepend=-np.inf) > 1e-9 * om)  # near-duplicate frequencies out
-            for cv in curves:
-                v = _peak_vertex(om[uq], cv[uq], r.omega)
-                if v is not None and np.min(np.abs(om - v)) > 0.01 * r.half_width and \
-                        all(abs(v - u) > 0.01 * r.half_width for u in verts):
-                    verts.append(v)
-          if not add(verts):
-              break
+            verts = []
+            poles = [(r.omega, r.half_width) for r in all_motion_resonances()]
+            for resp in _responses(state["mot"], state["loads"], state["mot2"], state["loads2"], settings.cuts):
+                for v in peak_vertices(om[uq], np.abs(resp)[uq], gain=PEAK_GAIN, exclude=gaps, near=poles):
+                    if np.min(np.abs(om - v)) > 1e-6 * v and all(abs(v - u) > 1e-4 * v for u in verts):
+                        verts.append(v)
+            if not add(verts):
+                break
     strips, ship, mot, loads, mot2, loads2 = (state[k] for k in ("strips", "ship", "mot", "loads", "mot2", "loads2"))
     omega = strips.omega
     motion_res = tuple(all_motion_resonances())
