@@ -449,5 +449,7 @@ def test_swath4_grid_refinement_keeps_every_resonance_peak():
                 ha = np.abs(ra[name][0][near]).max()
                 checked += 1
                 worst[name] = max(worst.get(name, 0.0), abs(ha / mb[k] - 1.0))
+    print(f"SWATH 4 resonance peaks: {checked} checked, worst change {max(worst.values()):.3%} "
+          f"({max(worst, key=worst.get)})")
     assert checked >= 10
     assert max(worst.values()) < 0.01, worst
