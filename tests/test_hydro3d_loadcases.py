@@ -32,6 +32,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -362,3 +363,61 @@ def test_backend_capytaine_without_capytaine_is_a_clear_input_error(tmp_path, mo
         run(cfg, tmp_path / "out", overrides={"workers": 1})
     assert not (tmp_path / "out").exists()
 
+
+
+@pytest.mark.slow
+def test_swath4_3d_load_cases_at_the_default_panels():
+    """SWATH 4 (examples/swath4.toml) at the default 3D panels, its CAD hull
+    mesh as the FE target (the run's default): the 3D design wave of the
+    midpoint M at its 3D peak (5 frequencies over lambda / B_overall =
+    3.0 .. 4.2 and the refined one), its phase set, balanced to round-off;
+    the mapped resultant against the 3D force within 1.5 % of the port
+    demihull's force and 2.5 % of its roll moment (the tolerances of
+    tests/test_hydro3d_fe.py, measured there 1.0 % and 2.05 %), and the
+    pre-balance residual equal to that mapping error (sway, heave, roll)."""
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_example
+    from swath_fe.conventions import frequency_of_wavelength
+    from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
+    from swath_fe.loadcases import TargetMesh, build_load_cases, design_wave, phase_set
+    from swath_fe.loadcases.mapping import pressure_resultant_residual
+
+    hull, s, m, _ = load_example(ROOT / "examples" / "swath4.toml", omega=np.linspace(0.5, 1.3, 9), adapt=False,
+                                 workers=1)
+    a = analyse(hull, s, m)
+    w = frequency_of_wavelength(np.linspace(3.0, 4.2, 5) * overall_beam(hull), s.g)
+    a3 = analyse_3d(hull, s, m, np.sort(w), workers=1, cuts=a.settings.cuts, ship=a.mass)
+    t0 = time.perf_counter()
+    design = design_wave(a, model="3d", analysis_3d=a3)
+    t1 = time.perf_counter()
+    v, f = hull.vertices, hull.faces
+    wet = v[f][:, :, 2].min(axis=1) < 0.0
+    used, inv = np.unique(f[wet], return_inverse=True)
+    target = TargetMesh(points=v[used], cells=[("tri", inv.reshape(-1, 3))])
+    cases = [design] + phase_set(omega=design.omega, amplitude=design.amplitude, step_deg=90.0, name="phase")
+    cs = build_load_cases(a, target, cases, model="3d", analysis_3d=a3)
+    t2 = time.perf_counter()
+    F3, f_scale, m_scale = _force_3d(a3, design.omega)
+    worst = np.zeros(4)
+    for c in cs.cases:
+        rf, rm = pressure_resultant_residual(c)
+        assert rf < 1e-12 and rm < 1e-12
+        amp = c.definition["amplitude"]
+        ref = (amp * np.exp(-1j * np.radians(c.definition["phase_deg"])) * F3).real
+        eq, pre = c.equilibrium, c.definition["balance"]["pre_balance"]
+        got = np.array([eq.pressure_force[1], eq.pressure_force[2], eq.pressure_moment[0]])
+        ef = np.abs(got[:2] - ref[:2]).max() / (amp * f_scale)
+        em = abs(got[2] - ref[2]) / (amp * m_scale)
+        res = np.array([pre["residual_force"][1], pre["residual_force"][2], pre["residual_moment"][0]])
+        assert np.abs(res - (got - ref[:3]))[:2].max() < 1e-9 * amp * f_scale
+        worst = np.maximum(worst, [ef, em, pre["force_relative"], pre["moment_relative"]])
+    print(f"SWATH 4, {a3.hydro.panels.n} panels: design omega {design.omega:.4f} rad/s (strip "
+          f"{design_wave(a).omega:.4f}); mapping error force {worst[0]:.4f}, roll moment {worst[1]:.4f} of the "
+          f"demihull's; pre-balance {worst[2]:.4f} (force), {worst[3]:.4f} (moment) of the ship's pressure resultant; "
+          f"design wave {t1 - t0:.1f} s (one more 3D frequency), {len(cs)} load cases on {target.n_faces} faces "
+          f"{t2 - t1:.1f} s")
+    pre = cs.cases[0].definition["balance"]["pre_balance"]
+    print("design case pre-balance: residual force", np.round(pre["residual_force"], -2), "of",
+          np.round(pre["pressure_force"], -2), "N; moment", np.round(pre["residual_moment"], -3), "of",
+          np.round(pre["pressure_moment"], -3), "N m")
+    assert worst[0] < 0.015 and worst[1] < 0.025, worst
