@@ -136,6 +136,22 @@ def test_3d_roll_damping_on_strip_panels_is_the_strip_models():
     assert damp_roll_3d(sr, a.mass, None) == (sr, None)
 
 
+def test_model_3d_without_a_3d_analysis_is_a_clear_error(twin_hull):
+    from swath_fe.analysis import AnalysisSettings, analyse
+    from swath_fe.loadcases import build_load_cases, design_wave, regular_cases
+    from swath_fe.mass import MassConfig
+
+    s = AnalysisSettings(neutral_axis_height=H_DECK, n_stations=4, n_panels=24, omega=np.array([0.8, 1.0]),
+                         adapt=False, workers=1)
+    a = analyse(twin_hull, s, MassConfig(z_g=-1.0))
+    with pytest.raises(ValueError, match="model '3d' needs the 3D backend's analysis"):
+        design_wave(a, model="3d")
+    with pytest.raises(ValueError, match="model '3d' needs the 3D backend's analysis"):
+        build_load_cases(a, twin_target(), regular_cases(omega=0.9), model="3d")
+    with pytest.raises(ValueError, match=r"model must be one of \('strip', '2d', '3d'\), got 'wamit'"):
+        design_wave(a, model="wamit")
+
+
 # ------------------------------------------------------------ Capytaine
 cpt = pytest.importorskip("capytaine", reason="the 3D tests need the [3d] extra (capytaine)")
 
