@@ -526,9 +526,9 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
         The strip analysis' mass model (default: built here the same way).
     backend : object with ``solve``, optional
         Default: :class:`~swath_fe.hydro3d.capytaine_backend.CapytaineBackend`.
-    roll_damping : RollDampingConfig or None
-        The viscous roll damping (default: ``settings.roll_damping``, the
-        strip model's); None: potential flow only.
+    roll_damping : "settings", RollDampingConfig or None
+        The viscous roll damping: "settings" (default) ``settings.roll_damping``,
+        the strip model's; None: potential flow only.
     """
     from ..geometry import KIND_DRY
 
@@ -553,8 +553,8 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
     t0 = time.perf_counter()
     res = backend.solve(omega, workers=workers, scheduler=scheduler, callback=callback)
     secs = time.perf_counter() - t0
-    rd = getattr(settings, "roll_damping", None) if isinstance(roll_damping, str) and roll_damping == "settings" \
-        else roll_damping
+    # the string "settings" (the default) takes the strip model's; anything else is used as given
+    rd = getattr(settings, "roll_damping", None) if isinstance(roll_damping, str) else roll_damping
     damped, lin = damp_roll_3d(res, ship, rd)
     mot = solve_motions(damped, ship)
     loads = cut_loads_3d(damped, ship, mot, cuts)
