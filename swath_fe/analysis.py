@@ -528,6 +528,9 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
 
         e = max(|R_f - R_c| f(w), |R_x - R_f|),
 
+taken as the envelope over each frequency and its grid neighbours
+(:func:`neighbour_envelope`),
+
     with f(w) = w / 3 + 1 - w from the Richardson blend weight w (1/3 where
     the levels are asymptotic, 1 next to a resonance pole): the section
     estimate carried linearly through the strip sums, the equations of
@@ -572,10 +575,38 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
         tot = [L.integrated.sum(axis=2) for L in (x, f, c)]  # (n_cut, n_omega, 3)
         return np.maximum(np.abs(tot[1] - tot[2]) * fa[None, :, None], np.abs(tot[0] - tot[1]))
 
-    return (replace(motions, rao_error=rao_err(motions, mf, mc, fac)),
-            replace(loads, integrated_error=load_err(loads, lf, lc, fac)),
-            replace(motions_2d, rao_error=rao_err(motions_2d, m2f, m2c, fac2)),
-            replace(loads_2d, integrated_error=load_err(loads_2d, l2f, l2c, fac2)))
+    return (replace(motions, rao_error=neighbour_envelope(rao_err(motions, mf, mc, fac), axis=0)),
+            replace(loads, integrated_error=neighbour_envelope(load_err(loads, lf, lc, fac), axis=1)),
+            replace(motions_2d, rao_error=neighbour_envelope(rao_err(motions_2d, m2f, m2c, fac2), axis=0)),
+            replace(loads_2d, integrated_error=neighbour_envelope(load_err(loads_2d, l2f, l2c, fac2), axis=1)))
+
+
+def neighbour_envelope(err: np.ndarray, axis: int) -> np.ndarray:
+    """The largest of each frequency's error estimate and its two grid neighbours'.
+
+    The level difference of a response can pass close to zero at an isolated
+    frequency while its actual error does not (the two levels' curves cross):
+    on SWATH 4 the yaw RAO's estimate at 80 m was a third of its error
+    against the 4x-panel run.  The envelope over neighbouring frequencies
+    covers such crossings; where the estimate is smooth it changes nothing.
+
+    Parameters
+    ----------
+    err : array, float
+        Error estimates with frequency along ``axis`` (frequencies increasing).
+    axis : int
+
+    Returns
+    -------
+    array, same shape
+    """
+    e = np.moveaxis(np.asarray(err, dtype=float), axis, 0)
+    if e.shape[0] < 2:
+        return np.asarray(err, dtype=float)
+    out = e.copy()
+    out[1:] = np.maximum(out[1:], e[:-1])
+    out[:-1] = np.maximum(out[:-1], e[1:])
+    return np.moveaxis(out, 0, axis)
 
 
 @dataclass(frozen=True)
