@@ -41,13 +41,14 @@ and the model; the design waves, the load cases and the pressure mapping
 (:mod:`swath_fe.loadcases`) read it, and :meth:`Analysis.cut_sections` solves
 the mapping's extra sections.
 
-Imports: numpy and the stage modules below it (geometry, hydro, cut_loads,
+Imports: numpy, :mod:`swath_fe.procpool` and the stage modules below it (geometry, hydro, cut_loads,
 mass, motions, model2d, roll_damping, curphey_lee_scales); never loadcases,
 config, pipeline or cli.
 """
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import math
 from dataclasses import dataclass, field
@@ -56,7 +57,8 @@ import numpy as np
 
 from .geometry import KIND_DRY, Hull, contour_girth, girth_panel_count, station_section, station_sections
 from .hydro.resonance import Resonance, find_resonances
-from .hydro.strips import StripSolution, solve_stations
+from .hydro.strips import StripSolution, default_workers, section_key, solve_stations
+from .procpool import process_pool
 from .conventions import COMPONENTS, frequency_of_wavelength, wavelength
 from .cut_loads import Cut, CutLoads, cut_loads
 from .mass import MassConfig, ShipMass, build_ship_mass, section_layout
@@ -462,16 +464,16 @@ def _sections(stations, n_panels):
     return station_sections(stations, n_panels)
 
 
-def _solve(stations, sections, omega, settings, callback, *, workers=None):
+def _solve(stations, sections, omega, settings, callback, *, workers=None, pool=None):
     """The one path from frequencies to the section solver (and its Green
     function): every solve of the analysis, of :meth:`Analysis.at` and of
     :meth:`Analysis.cut_sections` comes here.  ``workers`` overrides
-    ``settings.workers``."""
+    ``settings.workers``; ``pool`` is a running process pool to use."""
     x = np.array([s.x for s in stations])
     dx = np.array([s.dx for s in stations])
     return solve_stations(sections, x, dx, omega, workers=settings.workers if workers is None else workers,
-                          callback=callback, rho=settings.rho, g=settings.g, gap_damping=settings.gap_damping,
-                          richardson=settings.richardson)
+                          callback=callback, pool=pool, rho=settings.rho, g=settings.g,
+                          gap_damping=settings.gap_damping, richardson=settings.richardson)
 
 
 def _strip_response(strips, ship, settings, hydro):
@@ -484,12 +486,20 @@ def _strip_response(strips, ship, settings, hydro):
     return damped, mot, loads
 
 
-def _downstream(stations, strips, settings, mass_cfg, hydro, source):
+def _ship_mass(stations, settings, mass_cfg, hydro, source):
+    """The mass model of the stations (independent of the frequencies)."""
     x = np.array([s.x for s in stations])
     dx = np.array([s.dx for s in stations])
     layouts = [section_layout(st.contours, st.area, st.mirror) for st in stations]
-    ship = build_ship_mass(layouts, x, dx, mass_cfg, displacement=hydro.displacement, x_b=hydro.lcb,
+    return build_ship_mass(layouts, x, dx, mass_cfg, displacement=hydro.displacement, x_b=hydro.lcb,
                            h=settings.neutral_axis_height, rho=settings.rho, source=source)
+
+
+def _downstream(stations, strips, settings, mass_cfg, hydro, source, ship=None):
+    """(ship mass, motions, cut loads) of the section solutions; ``ship`` is
+    built when not given (the adaptive grid builds it once)."""
+    if ship is None:
+        ship = _ship_mass(stations, settings, mass_cfg, hydro, source)
     _, mot, loads = _strip_response(strips, ship, settings, hydro)
     return ship, mot, loads
 
@@ -946,77 +956,84 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
                  if omega.min() < r.omega < omega.max()]
         if extra:
             omega = np.unique(np.concatenate([omega] + extra))
-    strips = _solve(stations, sections, omega, settings, callback)
-    ship, mot, loads = _downstream(stations, strips, settings, mass_cfg, hydro, source)
-    mot2, loads2 = _model_2d(stations, strips, ship, hydro, mid, settings)
-    state = {"strips": strips, "ship": ship, "mot": mot, "loads": loads, "mot2": mot2, "loads2": loads2}
+    # One process pool for every solve of the adaptive grid (the first grid
+    # and each batch of added frequencies): starting one per batch cost
+    # about a second each, a quarter of the SWATH 4 analysis.
+    n_distinct = len({section_key(sec) for sec in sections})
+    n_workers = default_workers(n_distinct, omega.size, settings.workers)
+    with process_pool(min(n_workers, n_distinct)) if n_workers > 1 and n_distinct > 1 else \
+            contextlib.nullcontext() as pool:
+        strips = _solve(stations, sections, omega, settings, callback, pool=pool)
+        ship, mot, loads = _downstream(stations, strips, settings, mass_cfg, hydro, source)
+        mot2, loads2 = _model_2d(stations, strips, ship, hydro, mid, settings)
+        state = {"strips": strips, "ship": ship, "mot": mot, "loads": loads, "mot2": mot2, "loads2": loads2}
 
-    def add(new) -> bool:
-        """Solve the new frequencies (those not on the grid yet) and redo the
-        downstream stages; False when there is nothing new."""
-        om = state["strips"].omega
-        new = np.unique(np.asarray(new, dtype=float))
-        new = new[(new > 0) & ~np.isin(np.round(new, 12), np.round(om, 12))]
-        if new.size == 0:
-            return False
-        st = state["strips"].merged(_solve(stations, sections, new, settings, callback))
-        sh, m, ld = _downstream(stations, st, settings, mass_cfg, hydro, source)
-        m2, ld2 = _model_2d(stations, st, sh, hydro, mid, settings)
-        state.update(strips=st, ship=sh, mot=m, loads=ld, mot2=m2, loads2=ld2)
-        return True
-
-    def all_motion_resonances():
-        return motion_resonances(state["mot"]) + motion_resonances(state["mot2"])
-
-    if settings.adapt and settings.omega is None:
-        # 1. The resonances of the equations of motion of both models (heave,
-        # roll, pitch; roll is a nearly undamped pole in potential flow): the
-        # complex pole from the coefficients on the grid, and points across
-        # its width.
-        add(np.concatenate([[0.0]] + [r.omega + MOTION_RESONANCE_POINTS * r.half_width
-                                      for r in all_motion_resonances()]))
-        # 2. Every reported response (loads at every cut and component, every
-        # motion, both models): points where one changes fast or peaks
-        # sharply, the largest changes (relative to each response's maximum)
-        # first, at most MAX_NEW_PER_PASS per pass.  The gap resonances
-        # already have their points.
-        for _ in range(REFINE_PASSES):
+        def add(new) -> bool:
+            """Solve the new frequencies (those not on the grid yet) and redo the
+            downstream stages; False when there is nothing new."""
             om = state["strips"].omega
-            cand = []
-            for resp in _responses(state["mot"], state["loads"], state["mot2"], state["loads2"], settings.cuts):
-                cand += _scored_candidates(om, resp)
-            cand.sort(key=lambda t: -t[0])
-            new = []
-            for _, w in cand:
-                if len(new) >= MAX_NEW_PER_PASS:
+            new = np.unique(np.asarray(new, dtype=float))
+            new = new[(new > 0) & ~np.isin(np.round(new, 12), np.round(om, 12))]
+            if new.size == 0:
+                return False
+            st = state["strips"].merged(_solve(stations, sections, new, settings, callback, pool=pool))
+            sh, m, ld = _downstream(stations, st, settings, mass_cfg, hydro, source, ship=state["ship"])
+            m2, ld2 = _model_2d(stations, st, sh, hydro, mid, settings)
+            state.update(strips=st, ship=sh, mot=m, loads=ld, mot2=m2, loads2=ld2)
+            return True
+
+        def all_motion_resonances():
+            return motion_resonances(state["mot"]) + motion_resonances(state["mot2"])
+
+        if settings.adapt and settings.omega is None:
+            # 1. The resonances of the equations of motion of both models (heave,
+            # roll, pitch; roll is a nearly undamped pole in potential flow): the
+            # complex pole from the coefficients on the grid, and points across
+            # its width.
+            add(np.concatenate([[0.0]] + [r.omega + MOTION_RESONANCE_POINTS * r.half_width
+                                          for r in all_motion_resonances()]))
+            # 2. Every reported response (loads at every cut and component, every
+            # motion, both models): points where one changes fast or peaks
+            # sharply, the largest changes (relative to each response's maximum)
+            # first, at most MAX_NEW_PER_PASS per pass.  The gap resonances
+            # already have their points.
+            for _ in range(REFINE_PASSES):
+                om = state["strips"].omega
+                cand = []
+                for resp in _responses(state["mot"], state["loads"], state["mot2"], state["loads2"], settings.cuts):
+                    cand += _scored_candidates(om, resp)
+                cand.sort(key=lambda t: -t[0])
+                new = []
+                for _, w in cand:
+                    if len(new) >= MAX_NEW_PER_PASS:
+                        break
+                    if any(abs(w - r.omega) < 10 * r.half_width for r in resonances) or w in new:
+                        continue
+                    new.append(w)
+                if not add(new):
                     break
-                if any(abs(w - r.omega) < 10 * r.half_width for r in resonances) or w in new:
-                    continue
-                new.append(w)
-            if not add(new):
-                break
-        # 3. The peaks at their tops: for every reported response, its
-        # largest maximum and its maxima within four half-widths of a motion
-        # resonance get the vertex of the parabola in 1/|H|^2 through the
-        # samples around them, until none is more than PEAK_GAIN below its
-        # predicted top.  This takes the motion resonances' own peaks and the
-        # loads' maxima beside them (where a heave-driven load meets the
-        # diffraction part, its maximum sits a few half-widths off the pole),
-        # which step 2 leaves when they change by less than its 20 % between
-        # neighbours.  (Every maximum of every response would add about 150
-        # frequencies to SWATH 4's 197, most of them on short-wave ripples.)
-        gaps = [(r.omega, r.half_width) for r in resonances]
-        for _ in range(PEAK_PASSES):
-            om = state["strips"].omega
-            uq = np.flatnonzero(np.diff(om, prepend=-np.inf) > 1e-9 * om)  # near-duplicate frequencies out
-            verts = []
-            poles = [(r.omega, r.half_width) for r in all_motion_resonances()]
-            for resp in _responses(state["mot"], state["loads"], state["mot2"], state["loads2"], settings.cuts):
-                for v in peak_vertices(om[uq], np.abs(resp)[uq], gain=PEAK_GAIN, exclude=gaps, near=poles):
-                    if np.min(np.abs(om - v)) > 1e-6 * v and all(abs(v - u) > 1e-4 * v for u in verts):
-                        verts.append(v)
-            if not add(verts):
-                break
+            # 3. The peaks at their tops: for every reported response, its
+            # largest maximum and its maxima within four half-widths of a motion
+            # resonance get the vertex of the parabola in 1/|H|^2 through the
+            # samples around them, until none is more than PEAK_GAIN below its
+            # predicted top.  This takes the motion resonances' own peaks and the
+            # loads' maxima beside them (where a heave-driven load meets the
+            # diffraction part, its maximum sits a few half-widths off the pole),
+            # which step 2 leaves when they change by less than its 20 % between
+            # neighbours.  (Every maximum of every response would add about 150
+            # frequencies to SWATH 4's 197, most of them on short-wave ripples.)
+            gaps = [(r.omega, r.half_width) for r in resonances]
+            for _ in range(PEAK_PASSES):
+                om = state["strips"].omega
+                uq = np.flatnonzero(np.diff(om, prepend=-np.inf) > 1e-9 * om)  # near-duplicate frequencies out
+                verts = []
+                poles = [(r.omega, r.half_width) for r in all_motion_resonances()]
+                for resp in _responses(state["mot"], state["loads"], state["mot2"], state["loads2"], settings.cuts):
+                    for v in peak_vertices(om[uq], np.abs(resp)[uq], gain=PEAK_GAIN, exclude=gaps, near=poles):
+                        if np.min(np.abs(om - v)) > 1e-6 * v and all(abs(v - u) > 1e-4 * v for u in verts):
+                            verts.append(v)
+                if not add(verts):
+                    break
     strips, ship, mot, loads, mot2, loads2 = (state[k] for k in ("strips", "ship", "mot", "loads", "mot2", "loads2"))
     omega = strips.omega
     motion_res = tuple(all_motion_resonances())

@@ -9,6 +9,7 @@ May import numpy, :mod:`swath_fe.procpool` and the hydro modules section and sol
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import logging
 import os
@@ -108,6 +109,21 @@ def _solve_one(args):
     return solve(section, omega, **kw)
 
 
+def default_workers(n_sections: int, n_omega: int, workers: int | None = None) -> int:
+    """Processes for ``n_sections`` distinct sections at ``n_omega`` frequencies.
+
+    ``workers`` if given; else the ``SWATH_FE_WORKERS`` environment variable;
+    else the number of CPUs (one per 8 sections) when there are at least 400
+    section-frequency solutions, and 1 below that: a process pool costs about a
+    second to start, worth it only for many solutions (a few ms each).
+    """
+    if workers is None:
+        env = os.environ.get("SWATH_FE_WORKERS")
+        big = n_sections * n_omega >= 400
+        workers = int(env) if env else (min(os.cpu_count() or 1, max(1, n_sections // 8)) if big else 1)
+    return max(1, int(workers))
+
+
 def solve_stations(
     sections,
     x,
@@ -116,6 +132,7 @@ def solve_stations(
     *,
     workers: int | None = None,
     callback=None,
+    pool=None,
     **solve_kw,
 ) -> StripSolution:
     """Solve the section problem at every station.
@@ -135,6 +152,11 @@ def solve_stations(
     callback : callable, optional
         ``callback(done, total)`` in section-frequency solutions, after each
         distinct section (progress bars over stations and frequencies).
+    pool : concurrent.futures.Executor, optional
+        A running pool (:func:`swath_fe.procpool.process_pool`) to solve the
+        distinct sections on, instead of starting one: a caller that solves
+        many small batches (the adaptive grid) pays the start-up (about a
+        second) once.  Used unless ``workers == 1``.
     **solve_kw
         Passed to :func:`swath_fe.hydro.solve` (rho, g, gap_damping, ...;
         ``error_levels`` defaults to 2 here).
@@ -160,13 +182,11 @@ def solve_stations(
     for i, k in enumerate(keys):
         unique.setdefault(k, i)
     todo = list(unique.items())
-    if workers is None:
-        env = os.environ.get("SWATH_FE_WORKERS")
-        # A process pool costs about a second to start: worth it only for
-        # many section-frequency solutions (a few ms each).
-        big = len(todo) * omega.size >= 400
-        workers = int(env) if env else (min(os.cpu_count() or 1, max(1, len(todo) // 8)) if big else 1)
-    workers = max(1, int(workers))
+    if pool is not None and workers != 1 and len(todo) > 1:
+        workers = default_workers(len(todo), 10**9)  # the pool is running: any batch goes to it
+    else:
+        pool = None
+        workers = default_workers(len(todo), omega.size, workers)
     results: dict[str, SectionSolution] = {}
     if workers == 1 or len(todo) == 1:
         for n, (k, i) in enumerate(todo):
@@ -174,7 +194,7 @@ def solve_stations(
             if callback:
                 callback((n + 1) * omega.size, len(todo) * omega.size)
     else:
-        with process_pool(min(workers, len(todo))) as pool:
+        with contextlib.nullcontext(pool) if pool is not None else process_pool(min(workers, len(todo))) as pool:
             futs = pool.map(_solve_one, [(sections[i], omega, kw) for _, i in todo], chunksize=max(1, len(todo) // (4 * workers)))
             for n, ((k, _), res) in enumerate(zip(todo, futs)):
                 results[k] = res
