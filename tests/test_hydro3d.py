@@ -401,30 +401,33 @@ def test_cli_run_compare_writes_both_backends(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_long_prismatic_twin_mid_length_loads_approach_2d():
-    """A 240 m (12 overall beams) prismatic twin in 3D: the restrained
+    """A 480 m (24 overall beams) prismatic twin in 3D: the restrained
     (incident + diffracted) midpoint M and V2 per metre at mid-length agree
     with the 2D section values (the strip model of a prismatic hull is the
-    2D section times the length) at lambda / B_overall = 8 within 4 %
-    (measured 1.3 % and 3.3 %): the 2D problem is the limit of the 3D one
-    far from the ends.  At 4.25 overall beams, on the sharp 2D diffraction
-    peak, the same body is still 13 % off at mid-length (its 3D M varies
-    along x by -12 % .. +19 % about the 2D value), so that point is not
-    asserted.  (The motions are whole-body and keep 3D end effects, so the
-    totals are not compared.)"""
+    2D section times the length) within 3 % at lambda / B_overall = 4.25
+    and 8 (measured, 6,000 panels: M 1.94 % and 0.58 %, V2 2.72 % and
+    2.35 %): the 2D problem is the limit of the 3D one far from the ends.
+    Half that length is not enough on the sharp 2D diffraction peak: a
+    240 m body is 12.6 % (M) and 13.2 % (V2) off at 4.25 with 3,000 panels
+    and 11.5 % and 11.8 % with 6,000 (so it is not the panelling), while at
+    8 it is within 1 % and 3 % -- the end effects reach farther along the
+    hull near the peak.  (The motions are whole-body and keep 3D end
+    effects, so the totals are not compared.)"""
     from swath_fe.analysis import AnalysisSettings, analyse
     from swath_fe.hydro3d.analysis3d import analyse_3d
     from swath_fe.mass import MassConfig
 
-    pt = PrismaticTwin(length=240.0, n_arc=72)
+    pt = PrismaticTwin(length=480.0, n_arc=72)
     v, f = pt.mesh()
     hull = Hull.from_mesh(v, f, source="long prismatic twin")
     b = 2 * pt.yc + 2 * pt.radius
-    w = np.sqrt(2 * np.pi * 9.81 / (np.array([8.0]) * b))
+    w = np.sqrt(2 * np.pi * 9.81 / (np.array([8.0, 4.25]) * b))  # increasing, as the analysis sorts them
     s = AnalysisSettings(neutral_axis_height=4.0, n_stations=25, n_panels=60, omega=w, adapt=False, workers=1,
-                         panels_3d=3000)
+                         panels_3d=6000)
     mass = MassConfig(z_g=-1.0)
     a = analyse(hull, s, mass)
     a3 = analyse_3d(hull, s, mass, w, cuts=a.settings.cuts, ship=a.mass)
+    assert np.allclose(a.omega, w) and np.allclose(a3.omega, w)
     mid = int(np.argmin(np.abs(a.mass.x)))
     i = a.loads.index("crossdeck_midpoint")
     for comp in ("M", "V2"):
@@ -432,7 +435,7 @@ def test_long_prismatic_twin_mid_length_loads_approach_2d():
         h2 = a.loads.per_length[i, mid, :, :2, k].sum(axis=-1)
         h3 = a3.loads.per_length[i, mid, :, :2, k].sum(axis=-1)
         rel = np.abs(h3 - h2) / np.abs(h2)
-        assert np.all(rel < 0.04), (comp, rel)
+        assert np.all(rel < 0.03), (comp, rel)
 
 
 def test_3d_frequencies_on_a_pool_and_on_dask_match_in_process(twin_hull):
