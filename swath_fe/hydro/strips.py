@@ -183,7 +183,8 @@ def solve_stations(
         unique.setdefault(k, i)
     todo = list(unique.items())
     if pool is not None and workers != 1 and len(todo) > 1:
-        workers = default_workers(len(todo), 10**9)  # the pool is running: any batch goes to it
+        # the pool is running: any batch goes to it; workers sets only the chunk size
+        workers = int(workers) if workers else (os.cpu_count() or 1)
     else:
         pool = None
         workers = default_workers(len(todo), omega.size, workers)
