@@ -709,10 +709,20 @@ def mass_check(analysis, seg: Segment) -> dict:
     portP = p[:, 1] > 0
     refP = mass_moments(y[y > 0], z[y > 0], m[y > 0]) * seg.length
     feP = mass_moments(p[portP, 1], p[portP, 2], seg.mesh.nodal_mass[portP])
+    # Relative errors, each moment against its own size or, for the moments
+    # that vanish by symmetry (m y, m y z), 1e-9 of its natural scale
+    # m L^k (L the section's largest |y| or |z|): those are round-off in
+    # both sums, and a floor of 1e-9 m alone compared round-off against
+    # round-off.
+    L = float(max(np.abs(y).max(), np.abs(z).max()))
+    order = np.array([0, 1, 1, 2, 2, 2])
+
+    def rel(a, b):
+        return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-9 * b[0] * L**order)))
+
     return {"fe_total_kg": float(fe[0]), "section_total_kg": float(sm.total * seg.length),
             "moments_fe": fe.tolist(), "moments_ref": ref.tolist(),
-            "max_rel_moment_error": float(np.max(np.abs(fe - ref) / np.maximum(np.abs(ref), 1e-9 * ref[0]))),
-            "max_rel_moment_error_port": float(np.max(np.abs(feP - refP) / np.maximum(np.abs(refP), 1e-9 * refP[0])))}
+            "max_rel_moment_error": rel(fe, ref), "max_rel_moment_error_port": rel(feP, refP)}
 
 
 def end_to_end(analysis, out_dir: Path, *, length: float = 6.0, pressure: str = "auto", resonances=None,

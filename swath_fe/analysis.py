@@ -55,7 +55,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .geometry import KIND_DRY, Hull, contour_girth, girth_panel_count, station_section, station_sections
+from .geometry import KIND_DRY, Hull, station_sections
 from .hydro.resonance import Resonance, find_resonances
 from .hydro.strips import StripSolution, default_workers, section_key, solve_stations
 from .procpool import process_pool
@@ -340,8 +340,9 @@ class Analysis:
         stations, solved at ``omega``: the pressure mapping's extra sections
         where a target mesh lies far from every station contour.
 
-        The panels follow the stations' rule (``n_panels`` on the largest
-        station girth, proportionally fewer on smaller sections); the solve
+        The panels follow the stations' rule
+        (:func:`swath_fe.geometry.station_sections` with the stations as the
+        reference: a cut gets the panel layout of its topology); the solve
         is the analysis' own (rho, g, gap damping, Richardson levels), in
         this process.  Dry cuts are skipped.
 
@@ -365,10 +366,8 @@ class Analysis:
         x = np.array(kept)
         if not cuts:
             return x, None
-        gmax = max(contour_girth(s.contours) for s in self.stations)
-        n_panels = self.settings.n_panels
-        sections = [station_section(c, n_panels=girth_panel_count(contour_girth(c.contours), gmax, n_panels))
-                    for c in cuts]
+        # the stations' rule, with the stations' largest girth and layouts
+        sections = station_sections(cuts, self.settings.n_panels, reference=self.stations)
         return x, _solve(cuts, sections, np.asarray(omega, dtype=float), self.settings, None, workers=1)
 
     def section_model(self, index: int | None = None):
@@ -459,8 +458,8 @@ def base_grid(b_m: float, settings: AnalysisSettings) -> np.ndarray:
 
 
 def _sections(stations, n_panels):
-    """Sections of the stations with the girth panel rule
-    (:func:`swath_fe.geometry.station_sections`)."""
+    """Sections of the stations with the strip panel rule
+    (:func:`swath_fe.geometry.station_sections`: nested, one layout per topology)."""
     return station_sections(stations, n_panels)
 
 
@@ -1047,8 +1046,9 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
         if over:
             notes.append(f"warning: estimated discretisation error above the tolerance {settings.tolerance:.1%} "
                          f"(of max(|H|, 0.1 max|H|), wavelengths above {JUDGED_OVERALL_BEAMS} overall beams): "
-                         + "; ".join(over) + " (raise stations.n_panels; at a potential-flow motion resonance "
-                         "the levels' poles are farther apart than its width)")
+                         + "; ".join(over) + " (an upper bound: the error of the finer panel level, which the "
+                         "extrapolated result usually beats many times over; raise stations.n_panels to tighten it; "
+                         "at a potential-flow motion resonance the levels' poles are farther apart than its width)")
     # the damped sections (what the loads and the load cases use) and the
     # regular-wave linearisations of both models
     damped, _, lin = damp_strip(strips, ship, settings.roll_damping, volume_zb=hydro.volume * hydro.vcb)

@@ -396,12 +396,17 @@ def swath4_against_4x():
 @pytest.mark.slow
 def test_swath4_estimate_is_honest_and_the_default_accurate(swath4_against_4x):
     # Honesty: |x - x_4x| <= 2 e + 0.5 % of max |x_4x| at every judged
-    # frequency, for every response (measured: 0.66 x the bound at worst,
-    # the yaw RAO).  Accuracy: within 2 % (floor 10 % of the maximum) at
-    # every judged frequency, the motion resonances included (viscous roll
-    # damping gives the roll resonance Q = 28), for every cut load and
-    # every motion but yaw (measured: 1.02 % worst, pitch at 398 m; loads
-    # 0.76 %, V3 at the heave resonance); yaw has its own test below.
+    # frequency, for every response.  Accuracy: within 2 % (floor 10 % of
+    # the maximum) at every judged frequency, the motion resonances
+    # included (viscous roll damping gives the roll resonance Q = 28), for
+    # every cut load and all five motions, yaw included: the strip panel
+    # rule (swath_fe.geometry.station_sections) gives every station of one
+    # topology one panel layout, so the fore-aft cancellations (pitch, yaw)
+    # cancel the discretisation error too.  Measured: worst 0.88 % (yaw at
+    # 551 m, on the flank of the roll resonance), then V3 at the junction
+    # 0.66 % and heave 0.65 % (heave resonance, 157 m); honesty 0.07 x the
+    # bound at worst (yaw).  The previous rule (counts re-rounded at every
+    # station, levels not nested) had yaw 7.8 % off at 66 m.
     a, ref = swath4_against_4x
     worst_honesty, worst_err = {}, {}
     for name, (x, e) in _responses(a).items():
@@ -409,21 +414,12 @@ def test_swath4_estimate_is_honest_and_the_default_accurate(swath4_against_4x):
         top = np.abs(r).max()
         d = np.abs(x - r)
         worst_honesty[name] = float(np.max(d / (2 * e + 0.005 * top)))
-        if name != "motion/yaw":
-            worst_err[name] = float(np.max(d / np.maximum(np.abs(r), 0.1 * top)))
+        worst_err[name] = float(np.max(d / np.maximum(np.abs(r), 0.1 * top)))
+    print("SWATH 4 default against 4x panels: worst error "
+          + ", ".join(f"{k} {v:.2%}" for k, v in sorted(worst_err.items(), key=lambda t: -t[1])[:4])
+          + f"; honesty {max(worst_honesty.values()):.2f} ({max(worst_honesty, key=worst_honesty.get)})")
     assert max(worst_honesty.values()) <= 1.0, worst_honesty
     assert max(worst_err.values()) < 0.02, worst_err
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 9, open: the SWATH 4 yaw RAO in beam seas (at most 2.9e-5 rad/m, "
-                   "a fore-aft cancellation of the strip sway forces) is 7.8 % off its 4x-panel value at 66 m "
-                   "(floor 10 % of its maximum); its estimate covers it (0.66 x the honesty bound)")
-def test_swath4_default_yaw_within_two_percent(swath4_against_4x):
-    a, ref = swath4_against_4x
-    r = ref["motion/yaw"]
-    err = np.abs(a.motions["yaw"] - r) / np.maximum(np.abs(r), 0.1 * np.abs(r).max())
-    assert err.max() < 0.02, err.max()
 
 
 @pytest.mark.slow

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from swath_fe.geometry import MIN_STATION_PANELS, TOL, Hull, contour_girth, slice_mesh, station_section, station_sections
+from swath_fe.geometry import TOL, Hull, contour_girth, slice_mesh, station_section, station_sections
 from swath_fe.geometry.meshing import triangulate_polygon
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -409,13 +409,17 @@ def test_sections_build_for_every_station(gen, ship):
 
 @needs_hydro
 def test_one_route_from_station_to_section_with_explicit_panel_rules(gen):
-    """Station.section and the analysis' girth rule both go through station_section.
+    """Station.section and the analysis' strip rule both go through station_section.
 
-    Station.section keeps the station's own panel count; station_sections (the
-    rule the analysis and the load-case mapping use) gives n_panels to the
-    section of largest girth and round(n_panels * girth / largest girth), at
-    least MIN_STATION_PANELS, to the others, so the panel length is about the
-    same on every section that is not at the minimum."""
+    Station.section keeps the station's own panel count.  station_sections
+    (the rule the analysis and the load-case mapping use) gives every
+    station a nested panelling (every edge a multiple of
+    STATION_LEVEL_MULTIPLE, at least STATION_MIN_EDGE_MULTIPLES of them, so
+    the half and quarter levels nest) and every station of one topology the edge counts of that
+    topology's largest girth: girth_panel_count panels (n_panels on the
+    largest girth) shared by edge length."""
+    from swath_fe.geometry import STATION_LEVEL_MULTIPLE, STATION_MIN_EDGE_MULTIPLES, girth_panel_count, topology
+
     hull, _ = gen.load_config_hull(EXAMPLES / "swath4.toml")
     wet = [s for s in hull.stations(40, n_panels=40) if s.kind != "dry"]
     own = [s.section for s in wet]
@@ -424,12 +428,35 @@ def test_one_route_from_station_to_section_with_explicit_panel_rules(gen):
     assert np.array_equal(routed.panels.midpoints, own[0].panels.midpoints)
     secs = station_sections(wet, 60)
     girth = np.array([contour_girth(s.contours) for s in wet])
-    counts = np.array([sec.n_panels for sec in secs])
-    assert counts[np.argmax(girth)] == 60
-    assert np.array_equal(counts, np.maximum(MIN_STATION_PANELS, np.round(60 * girth / girth.max())))
-    above = counts > MIN_STATION_PANELS
-    size = girth[above] / counts[above]
-    assert size.max() / size.min() < 1.1
+    assert all(sec.nests(2) and sec.nests(4) for sec in secs)
+    assert all(c % STATION_LEVEL_MULTIPLE == 0 and c >= STATION_MIN_EDGE_MULTIPLES * STATION_LEVEL_MULTIPLE
+               for sec in secs for cs in sec.edge_counts for c in cs)
+    groups = {}
+    for i, sec in enumerate(secs):
+        groups.setdefault(topology(sec), []).append(i)
+    # SWATH 4: the submerged ends (one closed smooth body) and the
+    # strut-and-hull stations (outer strut face, hull arc, inner face)
+    assert set(groups) == {((False, 1),), ((True, 3),)}
+    for key, idx in groups.items():
+        assert len({secs[i].edge_counts for i in idx}) == 1, key  # one layout per topology
+        big = max(idx, key=lambda i: girth[i])
+        alone = station_section(wet[big], n_panels=girth_panel_count(girth[big], girth.max(), 60),
+                                level_multiple=STATION_LEVEL_MULTIPLE, edge_share="length",
+                                min_edge_multiples=STATION_MIN_EDGE_MULTIPLES)
+        assert secs[big].edge_counts == alone.edge_counts
+    piercing = secs[groups[((True, 3),)][0]]
+    assert abs(piercing.panels.n - 60) <= 2 * STATION_LEVEL_MULTIPLE
+    # length shares: the hull arc gets the most panels
+    assert piercing.edge_counts[0][1] > piercing.edge_counts[0][0] == piercing.edge_counts[0][2]
+    # An extra cut (the load-case mapping's) gets the layout of its topology
+    # from the reference stations, whatever its own girth.
+    x_mid = 0.5 * (wet[10].x + wet[11].x)
+    cut = station_sections([hull.section_at(x_mid)], 60, reference=wet)[0]
+    assert cut.edge_counts == piercing.edge_counts
+    with pytest.raises(ValueError, match="edge_share"):
+        station_section(wet[10], n_panels=60, level_multiple=4, edge_share="area")
+    with pytest.raises(ValueError, match="min_edge_multiples"):
+        station_section(wet[10], n_panels=60, level_multiple=4, min_edge_multiples=0)
 
 
 @needs_hydro

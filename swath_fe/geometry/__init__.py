@@ -36,7 +36,8 @@ panel_size) -> tuple[Station]``, ``hull.section_at(x)``,
 ``hull.hydrostatics(*, z_g, kg, rho) -> Hydrostatics``,
 ``hull.particulars(*, n) -> Particulars``, ``slice_mesh(...)`` (low level),
 ``TOL`` (every tolerance), ``station_section(station, *,
-n_panels, panel_size)``, ``station_sections(stations, n_panels)``,
+n_panels, panel_size, ...)``, ``station_sections(stations, n_panels, *,
+reference)`` (the strip panel rule), ``topology(section)``,
 ``check_placement(hull, ...)``.  Mesh-building helpers for parametric hulls are in
 :mod:`swath_fe.geometry.meshing`.
 
@@ -65,11 +66,14 @@ from .stations import (
     KIND_PIERCING,
     KIND_SUBMERGED,
     MIN_STATION_PANELS,
+    STATION_LEVEL_MULTIPLE,
+    STATION_MIN_EDGE_MULTIPLES,
     Station,
     contour_girth,
     girth_panel_count,
     station_section,
     station_sections,
+    topology,
 )
 from .tolerances import TOL, Tolerances
 
@@ -87,8 +91,11 @@ __all__ = [
     "KIND_SUBMERGED",
     "KIND_DRY",
     "MIN_STATION_PANELS",
+    "STATION_LEVEL_MULTIPLE",
+    "STATION_MIN_EDGE_MULTIPLES",
     "contour_girth",
     "girth_panel_count",
     "station_section",
     "station_sections",
+    "topology",
 ]

@@ -11,10 +11,10 @@ Holds
 * :func:`station_section`: the ONLY place a :class:`swath_fe.hydro.Section` is
   made from a station (``Station.section``, the analysis and the load-case
   mapping all go through it), with the panel count given explicitly;
-* the analysis' panel rule, :func:`girth_panel_count` (``n_panels`` on the
-  largest girth, proportionally fewer, at least :data:`MIN_STATION_PANELS`,
-  on the smaller sections), and :func:`station_sections`, which applies it to
-  a set of stations.
+* the analysis' panel rule, :func:`station_sections`: nested panellings
+  with :func:`girth_panel_count` panels (``n_panels`` on the largest girth,
+  proportionally fewer, at least :data:`MIN_STATION_PANELS`, on the smaller
+  sections) and one panel layout per :func:`topology`.
 
 May import: numpy, :mod:`swath_fe.geometry.slicing` and, lazily inside
 :func:`station_section` only, :class:`swath_fe.hydro.Section` (the solver is a
@@ -44,8 +44,11 @@ __all__ = [
     "assemble_station",
     "contour_girth",
     "girth_panel_count",
+    "STATION_LEVEL_MULTIPLE",
+    "STATION_MIN_EDGE_MULTIPLES",
     "station_section",
     "station_sections",
+    "topology",
 ]
 
 KIND_PIERCING = "surface-piercing"
@@ -254,24 +257,27 @@ def assemble_station(
 # --------------------------------------------------------------------------
 # Station -> hydrodynamic section (the one route)
 # --------------------------------------------------------------------------
-def station_section(station: Station, *, n_panels: int | None = None, panel_size: float | None = None):
+def station_section(station: Station, *, n_panels: int | None = None, panel_size: float | None = None,
+                    level_multiple: int | None = None, edge_share: str | None = None,
+                    min_edge_multiples: int = 2, edge_counts=None):
     """The 2D section of a station for the solver, or None for a dry station.
 
     Every :class:`swath_fe.hydro.Section` made from a station is made here:
-    ``Section(contours, mirror=station.mirror, n_panels=..., panel_size=...)``
-    (a single body is passed as one contour, several as a list).  The panel
-    rule is the caller's and is passed explicitly: ``Station.section`` passes
-    the station's own controls, the analysis and the load-case mapping pass
-    :func:`girth_panel_count`.
+    ``Section(contours, mirror=station.mirror, ...)`` (a single body is
+    passed as one contour, several as a list).  The panel rule is the
+    caller's and is passed explicitly: ``Station.section`` passes the
+    station's own controls, the analysis and the load-case mapping the
+    strip rule of :func:`station_sections`.
 
     Parameters
     ----------
     station : Station
     n_panels : int, keyword-only, optional
-        Panels on the whole section (None: the solver's default, or from
-        ``panel_size``).
+        Panels per body (None: the solver's default, or from ``panel_size``).
     panel_size : float, optional
         Target panel length, m.
+    level_multiple, edge_share, min_edge_multiples, edge_counts : optional
+        Passed to :class:`swath_fe.hydro.Section` (the nested panelling).
 
     Returns
     -------
@@ -283,7 +289,8 @@ def station_section(station: Station, *, n_panels: int | None = None, panel_size
 
     pts = [np.array(c, dtype=float) for c in station.contours]
     return Section(pts if len(pts) > 1 else pts[0], mirror=station.mirror, n_panels=n_panels,
-                   panel_size=panel_size)
+                   panel_size=panel_size, level_multiple=level_multiple, edge_share=edge_share,
+                   min_edge_multiples=min_edge_multiples, edge_counts=edge_counts)
 
 
 def contour_girth(contours: Sequence[np.ndarray]) -> float:
@@ -313,20 +320,92 @@ def girth_panel_count(girth: float, max_girth: float, n_panels: int) -> int:
     return int(max(MIN_STATION_PANELS, min(n_panels, round(n_panels * girth / max_girth))))
 
 
-def station_sections(stations: Sequence[Station], n_panels: int) -> list:
-    """Sections of wet stations with the girth panel rule (:func:`girth_panel_count`).
+#: Panels on every edge of a strip station are a multiple of this, so that the
+#: half and the quarter panel levels (the Richardson extrapolation and its
+#: three-level error estimate) are exactly nested in the station's panelling.
+STATION_LEVEL_MULTIPLE = 4
+#: Fewest multiples of :data:`STATION_LEVEL_MULTIPLE` on an edge of a strip
+#: station: 12 panels, so the half level keeps 6 and the quarter level 3 on
+#: the shortest edge (the strut faces), enough for the levels to follow the
+#: asymptotic error law there.
+STATION_MIN_EDGE_MULTIPLES = 3
+
+
+def topology(section) -> tuple:
+    """The edge structure of a section: per body, (surface-piercing, number of
+    edges between corners).  Sections of one topology share one panel layout
+    under the strip rule (:func:`station_sections`)."""
+    return tuple((bool(b.surface_piercing), len(c)) for b, c in zip(section.bodies, section.edge_counts))
+
+
+def station_sections(stations: Sequence[Station], n_panels: int, *, reference: Sequence[Station] | None = None) -> list:
+    """Sections of wet stations with the strip panel rule.
+
+    The rule, in three steps:
+
+    1. each station's panel count from :func:`girth_panel_count` (``n_panels``
+       on the largest girth of ``reference``, proportionally fewer on smaller
+       girths), shared among its edges in proportion to their lengths, each
+       edge a multiple of :data:`STATION_LEVEL_MULTIPLE` (at least
+       :data:`STATION_MIN_EDGE_MULTIPLES` of them), so
+       the two coarser levels of the Richardson extrapolation and of its
+       error estimate are exactly nested in it
+       (:meth:`swath_fe.hydro.Section.coarsened`);
+    2. the stations are grouped by :func:`topology` (bodies, surface
+       piercing or not, edges between corners);
+    3. every station of a group gets the edge counts of the group's largest
+       girth in ``reference``.
+
+    Why one layout per topology: pitch and yaw in beam seas are fore-aft
+    cancellations of the station forces times their lever arms (on SWATH 4
+    the sum of |x f2| dx is 250 times the yaw exciting moment), so they see
+    the station-to-station scatter of the discretisation error, not its
+    size.  Counts re-rounded at every station make that error jump from
+    station to station, and the yaw RAO was 7.8 % (pitch 1.0 %) off its
+    4x-panel value at 60 panels; with one layout per topology the error
+    varies smoothly with the geometry and cancels as the responses do
+    (README, "Accuracy").  Length shares (not the square-root shares of the
+    benchmark twin's default, which favour the short strut faces) keep the
+    hull arcs resolved: with square-root shares the pitch RAO was 2.5 % off.
 
     Parameters
     ----------
     stations : sequence of Station
         Wet stations (none 'dry').
     n_panels : int
-        Panels of the section of largest girth.
+        Panels per body of the section of largest girth.
+    reference : sequence of Station, optional
+        The stations that set the largest girth and each topology's layout
+        (default: ``stations``).  The load-case mapping's extra cuts pass
+        the analysis' stations, so a cut gets the layout its station
+        neighbours have; a cut of a topology that no reference station has
+        gets its own counts from step 1.
 
     Returns
     -------
     list of swath_fe.hydro.Section, one per station
     """
-    girths = [contour_girth(st.contours) for st in stations]
-    gmax = max(girths) if girths else 1.0
-    return [station_section(st, n_panels=girth_panel_count(gi, gmax, n_panels)) for st, gi in zip(stations, girths)]
+    stations = list(stations)
+    ref = list(stations if reference is None else reference)
+    if not stations:
+        return []
+    ref_girths = [contour_girth(st.contours) for st in ref]
+    gmax = max(ref_girths) if ref_girths else 1.0
+
+    def own(st, girth):
+        return station_section(st, n_panels=girth_panel_count(girth, gmax, n_panels),
+                               level_multiple=STATION_LEVEL_MULTIPLE, edge_share="length",
+                               min_edge_multiples=STATION_MIN_EDGE_MULTIPLES)
+
+    layout: dict = {}
+    for st, gi in sorted(zip(ref, ref_girths), key=lambda t: -t[1]):
+        sec = own(st, gi)
+        layout.setdefault(topology(sec), sec.edge_counts)  # the largest girth of each topology comes first
+    out = []
+    for st in stations:
+        sec = own(st, contour_girth(st.contours))
+        counts = layout.get(topology(sec))
+        if counts is not None and counts != sec.edge_counts:
+            sec = station_section(st, edge_counts=counts, level_multiple=STATION_LEVEL_MULTIPLE)
+        out.append(sec)
+    return out

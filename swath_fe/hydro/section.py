@@ -313,7 +313,8 @@ def _body_edges(body: Body) -> tuple[np.ndarray, list, list, np.ndarray, float]:
     return s_vert, pts, edges, lengths, total
 
 
-def _edge_counts(body: Body, n_target: int, multiple: int = 1) -> np.ndarray:
+def _edge_counts(body: Body, n_target: int, multiple: int = 1, share: str | None = None,
+                 min_multiples: int = 2) -> np.ndarray:
     """(n_edges,) int: panels per edge, about ``n_target`` in all.
 
     ``multiple`` 1 (an explicit ``n_panels`` or ``panel_size``, the strip
@@ -332,14 +333,20 @@ def _edge_counts(body: Body, n_target: int, multiple: int = 1) -> np.ndarray:
     panels on each face it is 1.9 % whether the hull arc has 80 or 96, and
     0.9, 0.4, 0.25 % with 20, 24, 28 strut panels (tests/test_accuracy.py).
     Length shares give a face 13 % of the panels, square-root shares 23 %.
+
+    ``share`` overrides the law of a nested panelling: ``'length'`` shares
+    in proportion to the edge lengths (the strip stations' rule, see
+    :func:`swath_fe.geometry.station_sections`), ``'sqrt'`` (the default
+    for ``multiple`` > 1) as above; ``min_multiples`` (default 2) is the
+    fewest multiples on an edge.
     """
     lengths = _body_edges(body)[3]
     if multiple == 1:
         raw = lengths / lengths.sum() * n_target
         return np.maximum(3, np.round(raw).astype(int))
-    root = np.sqrt(lengths)
-    raw = root / root.sum() * n_target
-    return multiple * np.maximum(2, np.round(raw / multiple).astype(int))
+    weight = lengths if share == "length" else np.sqrt(lengths)
+    raw = weight / weight.sum() * n_target
+    return multiple * np.maximum(int(min_multiples), np.round(raw / multiple).astype(int))
 
 
 def _panel_body(body: Body, counts, grading: float, body_index: int) -> PanelSet:
@@ -416,6 +423,13 @@ class Section:
         least three per edge, not nested (the rule of the strip stations).
         Default: :data:`LEVEL_MULTIPLE` (4) for the default panelling, 1
         with ``n_panels`` or ``panel_size``.
+    edge_share : {'sqrt', 'length'}, optional
+        How a nested panelling (``level_multiple`` > 1) shares the panels
+        among the edges: by the square roots of the edge lengths (the
+        default) or by the lengths.  Ignored with ``level_multiple`` 1.
+    min_edge_multiples : int, default 2
+        Fewest multiples of ``level_multiple`` on an edge of a nested
+        panelling (2: the quarter level keeps two panels per edge).
     edge_counts : sequence of sequences of int, optional
         Panels on each edge (between consecutive corners, in contour order)
         of each body, overriding ``n_panels`` and ``panel_size``.
@@ -446,6 +460,8 @@ class Section:
         corner_angle: float = CORNER_ANGLE_DEG,
         lid_panels: int | None = None,
         level_multiple: int | None = None,
+        edge_share: str | None = None,
+        min_edge_multiples: int = 2,
         edge_counts=None,
     ):
         contours = self._split_contours(points)
@@ -483,8 +499,14 @@ class Section:
         if int(level_multiple) != level_multiple or level_multiple < 1:
             raise ValueError(f"level_multiple must be an integer >= 1, got {level_multiple!r}")
         self.level_multiple = int(level_multiple)
+        if edge_share not in (None, "sqrt", "length"):
+            raise ValueError(f"edge_share must be 'sqrt' or 'length', got {edge_share!r}")
+        self.edge_share = edge_share
+        if int(min_edge_multiples) != min_edge_multiples or min_edge_multiples < 1:
+            raise ValueError(f"min_edge_multiples must be an integer >= 1, got {min_edge_multiples!r}")
         self.edge_counts = self._check_edge_counts(edge_counts) if edge_counts is not None else tuple(
-            tuple(int(c) for c in _edge_counts(b, self._n_for(b), self.level_multiple)) for b in self.bodies)
+            tuple(int(c) for c in _edge_counts(b, self._n_for(b), self.level_multiple, edge_share,
+                                                   int(min_edge_multiples))) for b in self.bodies)
         if edge_counts is not None and any(c % self.level_multiple for cs in self.edge_counts for c in cs):
             raise ValueError(f"edge_counts {self.edge_counts} are not all multiples of level_multiple "
                              f"{self.level_multiple}")
