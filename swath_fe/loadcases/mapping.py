@@ -322,8 +322,8 @@ class _SideGeometry:
         The same panel as a search over every panel (ties go to the lowest
         index), found among the few candidates of the point's grid cell
         (:meth:`_grid`); points outside the grid, in a cell with many
-        candidates, or whose best candidate faces the wrong way (a facing panel
-        elsewhere could win) are searched over every panel.
+        candidates, or whose nearest candidate faces the wrong way (a facing
+        panel elsewhere could win) are searched over every panel.
         """
         m, K = q.shape[0], self.a.shape[0]
         qy, qz = q[:, 0], q[:, 1]
@@ -360,7 +360,14 @@ class _SideGeometry:
                     None if use is None else use[g], penalty)
                 j = np.argmin(score, axis=1)
                 r = np.arange(g.size)
-                good = np.ones(g.size, dtype=bool) if bad is None else ~bad[r, j]
+                # The cell's candidates hold the point's nearest panel by
+                # distance.  If that one faces the right way, its score is the
+                # least over every panel; if it faces the wrong way, a facing
+                # panel outside the candidates can score less than the best
+                # candidate: those points go to the search over every panel.
+                # (Judging on the best-scoring candidate instead missed such a
+                # panel: 1 point in 20,000 of test_reliability's search.)
+                good = np.ones(g.size, dtype=bool) if bad is None else ~bad[r, np.argmin(dist2, axis=1)]
                 gg = g[good]
                 k[gg], tk[gg], d2k[gg] = cg[r, j][good], t[r, j][good], dist2[r, j][good]
                 brute[gg] = False
