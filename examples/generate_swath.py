@@ -224,7 +224,17 @@ def generate(outdir: Path = HERE) -> dict[str, Path]:
     paths["catamaran"].write_text(catamaran_config(c, 0.0), encoding="utf-8")
     paths["catamaran"].write_text(catamaran_config(c, _mesh_lcb(paths["catamaran"])), encoding="utf-8")
 
-    import build_fe_model  # next to this script
+    # build_fe_model.py lies next to this script; load it from there, whether
+    # this file runs as a script or is imported by path (the tests), and
+    # whatever sys.path holds
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("build_fe_model", Path(__file__).with_name("build_fe_model.py"))
+    build_fe_model = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault(spec.name, build_fe_model)  # its dataclasses look their module up there
+    build_fe_model = sys.modules[spec.name]
+    if build_fe_model.__spec__ is spec:
+        spec.loader.exec_module(build_fe_model)
 
     for key in FE_MODELS:
         build_fe_model.main(["--config", str(paths[key])])

@@ -533,8 +533,26 @@ def test_reference_values_are_table4_in_si(gen):
     assert checked == 48  # all 16 printed quantities of each ship, not a vacuous loop
 
 
+def _binary_stl(path):
+    """(header + count bytes, (n, 12) float32 normals and vertices, (n,) uint16 attributes) of a binary STL."""
+    raw = path.read_bytes()
+    n = int(np.frombuffer(raw, dtype="<u4", count=1, offset=80)[0])
+    rec = np.frombuffer(raw, dtype=np.dtype([("v", "<f4", 12), ("a", "<u2")]), count=n, offset=84)
+    return raw[:84], rec["v"], rec["a"]
+
+
 def test_examples_regenerate_identically(gen, tmp_path):
+    # The same triangles, each coordinate within a few float32 ulps: the
+    # vertices come from numpy's sin/cos, whose last bit may differ between
+    # machines (SIMD code paths), so the bytes need not match, but the
+    # geometry and the triangle order must.  Measured on the machine that
+    # wrote the files: byte-identical.
     gen.generate(tmp_path)
     for name in ("swath_cva", "swath1", "swath4", "catamaran"):
-        assert (tmp_path / f"{name}.stl").read_bytes() == (EXAMPLES / f"{name}.stl").read_bytes()
+        head_new, v_new, a_new = _binary_stl(tmp_path / f"{name}.stl")
+        head_ref, v_ref, a_ref = _binary_stl(EXAMPLES / f"{name}.stl")
+        assert head_new == head_ref and np.array_equal(a_new, a_ref), name
+        scale = float(np.abs(v_ref).max())
+        assert np.allclose(v_new, v_ref, rtol=4 * 2.0**-23, atol=4 * 2.0**-23 * scale), (
+            name, float(np.abs(v_new - v_ref).max()))
         assert (tmp_path / f"{name}.toml").read_text() == (EXAMPLES / f"{name}.toml").read_text()
