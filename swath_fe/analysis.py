@@ -947,22 +947,34 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
         settings = replace(settings, cuts=Cut.standard(junction_y=y_j))
     omega = np.sort(np.asarray(settings.omega, dtype=float)) if settings.omega is not None else base_grid(b_m, settings)
     resonances: tuple = ()
-    if settings.adapt and settings.omega is None:
-        res = find_resonances(sections[rep], omega.min(), omega.max(), n_scan=48, g=settings.g,
-                              gap_damping=settings.gap_damping)
-        resonances = tuple(res)
-        extra = [r.omega + np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * r.half_width for r in res
-                 if omega.min() < r.omega < omega.max()]
-        if extra:
-            omega = np.unique(np.concatenate([omega] + extra))
+    search = settings.adapt and settings.omega is None
+    res_kw = dict(n_scan=48, g=settings.g, gap_damping=settings.gap_damping)
     # One process pool for every solve of the adaptive grid (the first grid
     # and each batch of added frequencies): starting one per batch cost
-    # about a second each, a quarter of the SWATH 4 analysis.
+    # about a second each, a quarter of the SWATH 4 analysis.  Sized on the
+    # base grid plus the five points per gap resonance.
     n_distinct = len({section_key(sec) for sec in sections})
-    n_workers = default_workers(n_distinct, omega.size, settings.workers)
+    n_workers = default_workers(n_distinct, omega.size + (15 if search else 0), settings.workers)
     with process_pool(min(n_workers, n_distinct)) if n_workers > 1 and n_distinct > 1 else \
             contextlib.nullcontext() as pool:
+        # The gap-resonance search (about 1,200 small eigenvalue problems on
+        # the largest section) runs in a pool worker while the others solve
+        # the base grid: a worker's BLAS is single-threaded, and this
+        # process's threaded BLAS made each 70 x 70 eigenvalue problem 12
+        # times slower when the machine was busy (33 s against 2.7 s).
+        found = pool.submit(find_resonances, sections[rep], omega.min(), omega.max(), **res_kw) \
+            if (search and pool is not None) else None
         strips = _solve(stations, sections, omega, settings, callback, pool=pool)
+        if search:
+            res = found.result() if found is not None else \
+                find_resonances(sections[rep], omega.min(), omega.max(), **res_kw)
+            resonances = tuple(res)
+            extra = [r.omega + np.array([-2.0, -1.0, 0.0, 1.0, 2.0]) * r.half_width for r in res
+                     if omega.min() < r.omega < omega.max()]
+            if extra:
+                new = np.setdiff1d(np.unique(np.concatenate(extra)), omega)
+                if new.size:
+                    strips = strips.merged(_solve(stations, sections, new, settings, callback, pool=pool))
         ship, mot, loads = _downstream(stations, strips, settings, mass_cfg, hydro, source)
         mot2, loads2 = _model_2d(stations, strips, ship, hydro, mid, settings)
         state = {"strips": strips, "ship": ship, "mot": mot, "loads": loads, "mot2": mot2, "loads2": loads2}
