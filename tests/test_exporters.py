@@ -662,3 +662,23 @@ def test_export_rejects_bad_arguments(case_set, tmp_path):
         ex.export(case_set, tmp_path, formats=["hdf5"], options={"nastran": {}})
     with pytest.raises(ex.ExportError, match="unexpected keyword"):
         ex.export(case_set, tmp_path, formats=["hdf5"], options={"hdf5": {"bogus": 1}})
+
+
+def test_nastran_large_cards_match_large_card_row_by_row():
+    """The column-wise card writer of the Nastran deck gives the text of the
+    row-wise one, field for field (ints left-aligned and cut at 16, blank
+    fields, reals of any magnitude and sign, nan and inf, 2- and 3-digit
+    exponents, rows of one, two and more lines)."""
+    from swath_fe_plugins.nastran import large_card, large_cards
+
+    rng = np.random.default_rng(7)
+    n = 200
+    ints = rng.integers(0, 10**6, n)
+    ints[:3] = [0, 10**17 + 12345, 2**62]  # 18+ digits: cut at 16 like large_card
+    reals = rng.standard_normal(n) * 10.0 ** rng.integers(-120, 120, n)
+    reals[:6] = [0.0, -0.0, np.nan, np.inf, -np.inf, 1e-300]
+    for cols in ([ints], [ints, ints, reals], [ints, None, reals, -reals, reals[::-1]],
+                 [ints, ints, np.zeros(n, dtype=np.int64), reals, reals, -reals, reals], [ints, None, None, None, None]):
+        rows = [large_card("CARD", [None if c is None else c[k].item() for c in cols]) for k in range(n)]
+        assert large_cards("CARD", cols) == [line for r in rows for line in r]
+    assert large_cards("CARD", [np.zeros(0, dtype=np.int64), np.zeros(0)]) == []

@@ -77,6 +77,54 @@ def large_card(name: str, fields: Sequence[Any]) -> list[str]:
     return lines
 
 
+def _column16(col) -> list[str]:
+    """The 16-character fields of one column of many large-field cards, as
+    :func:`_field16` writes them: ``None`` (blank), a (n,) int array, or a (n,)
+    float array (``tolist`` gives Python ints and floats, whose formatting is
+    the same as the numpy scalars')."""
+    if col is None:
+        return None
+    a = np.asarray(col)
+    if a.dtype.kind == "f":
+        return [f"{x:16.9E}" for x in a.tolist()]
+    if a.dtype.kind in "iu":
+        return [f"{x!s:<16}"[:16] for x in a.tolist()]
+    raise TypeError(f"large-field column of dtype {a.dtype} (expected int or float)")
+
+
+def large_cards(name: str, columns: Sequence[Any]) -> list[str]:
+    """Lines of n large-field cards ``NAME*``, their fields given column-wise.
+
+    The same text as ``large_card(name, row)`` for every row, built a column
+    at a time (the deck's GRID, PLOAD4 and FORCE cards number about 10^5).
+
+    Parameters
+    ----------
+    name : str
+    columns : sequence of (None, or (n,) int array, or (n,) float array)
+        Field k of every card; None is a blank field.
+
+    Returns
+    -------
+    list of str: the cards' lines, card after card.
+    """
+    cols = [_column16(c) for c in columns]
+    n = next((len(c) for c in cols if c is not None), 0)
+    if n == 0:
+        return []
+    if any(c is not None and len(c) != n for c in cols):
+        raise ValueError(f"large_cards {name}: columns of different lengths")
+    blank = [" " * 16] * n
+    cols = [blank if c is None else c for c in cols]
+    groups = []
+    for k in range(0, max(len(cols), 1), 4):
+        head = f"{name + '*':<8}" if k == 0 else f"{'*':<8}"
+        groups.append([(head + "".join(t)).rstrip() for t in zip(*cols[k:k + 4])])
+    if len(groups) == 1:
+        return groups[0]
+    return [line for card in zip(*groups) for line in card]
+
+
 def small_card(name: str, fields: Sequence[Any]) -> list[str]:
     """Lines of a small-field card (8 fields of 8 characters a line)."""
     lines = []
@@ -144,8 +192,8 @@ def _deck(cs: LoadCaseSet, *, basename: str, thickness: float | None, mat_overri
     for k, case in enumerate(cs.cases):
         L += [f"SUBCASE {k + 1}", f"  LABEL = {case.name}"[:72], f"  LOAD = {LOAD_SID_BASE + k + 1}"]
     L += ["BEGIN BULK", "PARAM,AUTOSPC,YES"]
-    for i, x in zip(nid, mesh.points):
-        L += large_card("GRID", [int(i), None, float(x[0]), float(x[1]), float(x[2])])
+    pts = np.asarray(mesh.points, dtype=float)
+    L += large_cards("GRID", [np.asarray(nid, dtype=np.int64), None, pts[:, 0], pts[:, 1], pts[:, 2]])
     L += large_card("MAT1", [MID, float(mat["E"]), None, float(mat["nu"]), float(mat["rho"])])
     pid = np.zeros(mesh.n_faces, dtype=np.int64)
     for k, (t, idx) in enumerate(thickness_groups(mesh, thickness=thickness)):
@@ -162,15 +210,16 @@ def _deck(cs: LoadCaseSet, *, basename: str, thickness: float | None, mat_overri
     for k, case in enumerate(cs.cases):
         sid = LOAD_SID_BASE + k + 1
         L.append(f"$ load set {sid}: case {case.name}")
-        p = case.face_pressure
-        for i in np.flatnonzero(p != 0.0):
-            L += large_card("PLOAD4", [sid, int(eid[i]), float(-p[i])])
-        F = case.nodal_force
+        p = np.asarray(case.face_pressure, dtype=float)
+        nz = np.flatnonzero(p != 0.0)
+        L += large_cards("PLOAD4", [np.full(nz.size, sid, dtype=np.int64), np.asarray(eid, dtype=np.int64)[nz],
+                                    -p[nz]])
+        F = np.asarray(case.nodal_force, dtype=float)
         mag = np.linalg.norm(F, axis=1)
         loaded = np.flatnonzero(mag > 0.0)
-        for n in loaded:
-            u = F[n] / mag[n]
-            L += large_card("FORCE", [sid, int(nid[n]), 0, float(mag[n]), float(u[0]), float(u[1]), float(u[2])])
+        u = F[loaded] / mag[loaded, None]  # the unit direction of each loaded node's force
+        L += large_cards("FORCE", [np.full(loaded.size, sid, dtype=np.int64), np.asarray(nid, dtype=np.int64)[loaded],
+                                   np.zeros(loaded.size, dtype=np.int64), mag[loaded], u[:, 0], u[:, 1], u[:, 2]])
         if not loaded.size and not np.any(p != 0.0):
             # A SUBCASE must reference an existing load set, even for an empty case.
             L += large_card("FORCE", [sid, int(nid[0]), 0, 0.0, 1.0, 0.0, 0.0])
