@@ -38,7 +38,10 @@ never the analysis, load cases or CLI above it.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import logging
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -225,6 +228,20 @@ class _SectionCut:
         out[:, 2:5, :] += -w2 * I[None] + G[None] - H[None]
         return out
 
+    def unit_loads_pq(self, sol):
+        """``(unit_loads(sol, 'P'), unit_loads(sol, 'Q'))``, the same numbers,
+        from one product of the pressures with both sides' weights (each
+        column of a matrix product is its own sum over the panels)."""
+        if not hasattr(self, "_WPQ"):
+            self._WPQ = np.concatenate([self.WP, self.WQ], axis=1)  # (n_panels, 6)
+            self._WPQ.setflags(write=False)
+        w2 = (sol.omega**2)[:, None, None]
+        both = -(sol.pressure @ self._WPQ)  # (n_omega, 5, 6)
+        out_p, out_q = both[..., :3], both[..., 3:]
+        out_p[:, 2:5, :] += -w2 * self.IP[None] + self.GP[None] - self.HP[None]
+        out_q[:, 2:5, :] += -w2 * self.IQ[None] + self.GQ[None] - self.HQ[None]
+        return out_p, out_q
+
 
 @dataclass(frozen=True)
 class CutLoads:
@@ -293,6 +310,65 @@ class CutLoads:
         return {s: self.integrated[i, :, j, k] for j, s in enumerate(SOURCES)}
 
 
+#: Frequency-free parts of the cut loads (:class:`_SectionCut`), shared by every
+#: call with the same section geometry: the adaptive grid's batches, the sea
+#: states' linearisations and the damped and undamped copies of one section
+#: all rebuild the same ones.  Keyed on the bytes of every input they are
+#: built from (see :func:`_section_cut_key`), so a different hull, station,
+#: panel level, mass or cut can never get another's; least recently used out.
+_SECTION_CUTS: OrderedDict = OrderedDict()
+SECTION_CUT_CACHE_SIZE = 2048
+
+
+def _digest(values) -> bytes:
+    """A 20-byte digest of a sequence of arrays and scalars: their dtypes,
+    shapes and bytes (so 1.0 and 1 differ, and so do shapes of equal bytes)."""
+    h = hashlib.blake2b(digest_size=20)
+    for v in values:
+        a = np.ascontiguousarray(v)
+        h.update(f"{a.dtype.str}{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.digest()
+
+
+def _section_cut_key(sol, sm, cut, rho, g, gravity) -> tuple:
+    """What a :class:`_SectionCut` depends on: the panels (end points,
+    collocation points, normals, lengths, bodies, sides), the contour segments,
+    every field of the section mass, the cut, rho, g and the gravity switch."""
+    pan = sol.panels
+    geometry = [pan.start, pan.end, pan.midpoints, pan.normals, pan.lengths, pan.body, pan.positive_side,
+                *sol.segments]
+    mass = [np.asarray(getattr(sm, f.name), dtype=float) for f in dataclasses.fields(sm)]
+    return (type(sm).__qualname__, cut.kind, float(cut.value), float(rho), float(g), bool(gravity),
+            len(sol.segments), _digest(geometry), _digest(mass))
+
+
+def section_cut(sol, sm, cut: Cut, rho: float, g: float, gravity: bool = True) -> "_SectionCut":
+    """The frequency-free unit-load parts of one single-level section at one
+    cut, built once per distinct geometry (cached, see :data:`_SECTION_CUTS`).
+    Shared between callers: its arrays are read-only."""
+    try:
+        key = _section_cut_key(sol, sm, cut, rho, g, gravity)
+    except (TypeError, ValueError):  # a mass model that is not a dataclass of numbers: not cached
+        return _SectionCut(sol, sm, cut, rho, g, gravity)
+    hit = _SECTION_CUTS.get(key)
+    if hit is not None:
+        _SECTION_CUTS.move_to_end(key)
+        return hit
+    sc = _SectionCut(sol, sm, cut, rho, g, gravity)
+    for a in (sc.WP, sc.WQ, sc.HP, sc.HQ, sc.IP, sc.IQ, sc.GP, sc.GQ, *sc.mass):
+        a.setflags(write=False)
+    _SECTION_CUTS[key] = sc
+    while len(_SECTION_CUTS) > SECTION_CUT_CACHE_SIZE:
+        _SECTION_CUTS.popitem(last=False)
+    return sc
+
+
+def clear_section_cut_cache() -> None:
+    """Forget every cached :class:`_SectionCut` (tests, memory)."""
+    _SECTION_CUTS.clear()
+
+
 def _unit_loads(sol, sm, cut, gravity=True):
     """Unit loads (P side, Q side) of one section at one cut, each
     (n_omega, 5, 3) complex.  For a Richardson-extrapolated solution they are
@@ -305,8 +381,7 @@ def _unit_loads(sol, sm, cut, gravity=True):
         (pc, qc), (pf, qf) = (_unit_loads(lv, sm, cut, gravity) for lv in sol.levels)
         w = sol.richardson_weight
         return combine(pf, pc, w)[0], combine(qf, qc, w)[0]
-    sc = _SectionCut(sol, sm, cut, sol.rho, sol.g, gravity)
-    return sc.unit_loads(sol, "P"), sc.unit_loads(sol, "Q")
+    return section_cut(sol, sm, cut, sol.rho, sol.g, gravity).unit_loads_pq(sol)
 
 
 def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None, length=None,
