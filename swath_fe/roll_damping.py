@@ -61,7 +61,9 @@ May import numpy, :mod:`swath_fe.hydro.richardson` and :mod:`swath_fe.motions`.
 
 from __future__ import annotations
 
+import hashlib
 import math
+from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -128,6 +130,65 @@ class RollDampingConfig:
 UNDAMPED = RollDampingConfig(linear_fraction=0.0, drag_coefficient=0.0)
 
 
+#: Frequency-free panel sums of the drag pressure (:func:`_panel_terms`), one
+#: entry per distinct panel set: every linearisation (each adaptive-grid batch,
+#: each sea state) damps the same sections again.  Keyed on the bytes of the
+#: panel arrays they are computed from, so another section, level or hull
+#: never gets them; least recently used out.
+_PANEL_TERMS: OrderedDict = OrderedDict()
+PANEL_TERMS_CACHE_SIZE = 1024
+
+
+def _panels_key(panels) -> bytes:
+    """Digest of what :func:`_panel_terms` reads: collocation points, normals,
+    lengths, body indices and sides of the panels (dtypes and shapes included)."""
+    h = hashlib.blake2b(digest_size=20)
+    for v in (panels.midpoints, panels.normals, panels.lengths, panels.body, panels.positive_side):
+        a = np.ascontiguousarray(v)
+        h.update(f"{a.dtype.str}{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.digest()
+
+
+def _panel_terms(panels) -> dict:
+    """The frequency-free terms of the drag pressure on one panel set, cached.
+
+    Returns a dict of read-only arrays: ``s`` (n,) and ``d`` (3,) of
+    :func:`contour_roll_shape`; ``res6`` (6,), s @ force_weights; ``Wf``
+    (n, 6) the force weights, ``G`` (n, 6) = Wf / L, ``pinvT`` (6, 6) the
+    transposed pseudo-inverse of Wf^T G (rcond 1e-12) and ``GT`` (6, n)
+    complex, C order: G^T as the complex matmul reads it (the same numbers
+    numpy casts to at each call, without the cast).
+    """
+    key = _panels_key(panels)
+    hit = _PANEL_TERMS.get(key)
+    if hit is not None:
+        _PANEL_TERMS.move_to_end(key)
+        return hit
+    from .hydro.richardson import force_weights
+
+    n = panels.generalized_normals()  # (n_panels, 3)
+    # the real contour only (not the 2D model's virtual waterplane panels)
+    s = np.where(panels.body >= 0, np.abs(n[:, 2]) * n[:, 2], 0.0)
+    d = np.einsum("p,pi,p->i", s, n, panels.lengths)
+    Wf = force_weights(panels)
+    G = Wf / panels.lengths[:, None]
+    A = Wf.T @ G
+    out = {"s": s, "d": d, "res6": s @ Wf, "Wf": Wf, "G": G, "pinvT": np.linalg.pinv(A, rcond=1e-12).T,
+           "GT": np.ascontiguousarray(G.T.astype(complex))}
+    for a in out.values():
+        a.setflags(write=False)
+    _PANEL_TERMS[key] = out
+    while len(_PANEL_TERMS) > PANEL_TERMS_CACHE_SIZE:
+        _PANEL_TERMS.popitem(last=False)
+    return out
+
+
+def clear_panel_terms_cache() -> None:
+    """Forget every cached :func:`_panel_terms` entry (tests, memory)."""
+    _PANEL_TERMS.clear()
+
+
 def contour_roll_shape(sol):
     """Shape of the drag pressure on a section's panels.
 
@@ -139,11 +200,8 @@ def contour_roll_shape(sol):
     d : (3,) float, m^4: sum_p s_p n_i,p L_p for i = sway, heave, roll (the
         damping column per unit beta); d[2] = oint |n4|^3 dl
     """
-    n = sol.panels.generalized_normals()  # (n_panels, 3)
-    # the real contour only (not the 2D model's virtual waterplane panels)
-    s = np.where(sol.panels.body >= 0, np.abs(n[:, 2]) * n[:, 2], 0.0)
-    d = np.einsum("p,pi,p->i", s, n, sol.panels.lengths)
-    return s, d
+    t = _panel_terms(sol.panels)
+    return t["s"], t["d"]
 
 
 def roll_damping_column(sol) -> np.ndarray:
@@ -197,19 +255,16 @@ def with_roll_damping(sol, beta):
         # the smallest smooth correction (a . (n2, n3, n4), on the whole
         # section and on its y > 0 part) making the fine panels' resultants the
         # combination of the levels' ones, as hydro.richardson.consistent_pressure does
-        from .hydro.richardson import force_weights, combine
+        from .hydro.richardson import combine
 
         def res6(lv):
-            sh, _ = contour_roll_shape(lv)
-            return sh @ force_weights(lv.panels)  # (6,)
+            return _panel_terms(lv.panels)["res6"]  # (6,)
 
         t6 = combine(*(np.broadcast_to(res6(lv), (sol.omega.size, 6)) for lv in (levels[1], levels[0])),
                      sol.richardson_weight)[0]
-        Wf = force_weights(sol.panels)
-        G = Wf / sol.panels.lengths[:, None]
-        A = Wf.T @ G
-        resid = 1j * (sol.omega * beta)[:, None] * (t6 - s @ Wf)  # (n_omega, 6)
-        p[:, 4, :] += (resid @ np.linalg.pinv(A, rcond=1e-12).T) @ G.T
+        terms = _panel_terms(sol.panels)
+        resid = 1j * (sol.omega * beta)[:, None] * (t6 - s @ terms["Wf"])  # (n_omega, 6)
+        p[:, 4, :] += (resid @ terms["pinvT"]) @ terms["GT"]
     B = sol.damping.copy()
     B[:, :, ROLL] += dB
     if levels:
