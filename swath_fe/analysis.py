@@ -277,6 +277,10 @@ class Analysis:
     # answers of at(), keyed on (model, the frequencies' bytes); not an init
     # field, so dataclasses.replace() starts an empty one
     _at_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    # answers of sea_state_model(), keyed on (model, the spectrum's values on
+    # the grid): the summary, the design wave and the report's figure ask for
+    # the same sea states
+    _sea_state_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def at(self, omega, model: str = "strip") -> FrequencyResponse:
         """The section solutions, motions and cut loads at any frequencies.
@@ -398,7 +402,10 @@ class Analysis:
         Returns
         -------
         (Motions, CutLoads, Linearisation or None); the analysis' own
-        transfer functions when the damping is off.
+        transfer functions when the damping is off.  Cached on the model and
+        the exact bits of ``spectrum(omega)`` (everything else is the
+        analysis' own), so equal sea states are linearised once; the answer
+        is shared by equal requests: do not modify its arrays.
         """
         cfg = self.settings.roll_damping
         if model not in ("strip", "2d"):
@@ -408,6 +415,18 @@ class Analysis:
             return (self.motions, self.loads, self.roll_linearisation) if model == "strip" else \
                 (self.motions_2d, self.loads_2d, self.roll_linearisation_2d)
         S = np.asarray(spectrum(self.omega), dtype=float)
+        key = (model, S.shape, S.tobytes())
+        hit = self._sea_state_cache.get(key)
+        if hit is None:
+            hit = self._sea_state_model(S, model)
+            while self._sea_state_cache and len(self._sea_state_cache) >= AT_CACHE_SIZE:
+                self._sea_state_cache.pop(next(iter(self._sea_state_cache)))
+            self._sea_state_cache[key] = hit
+        return hit
+
+    def _sea_state_model(self, S, model):
+        """:meth:`sea_state_model` for the spectrum values ``S`` (n_omega,) on the grid."""
+        cfg = self.settings.roll_damping
         base = self.strips_undamped if self.strips_undamped is not None else self.strips
         if model == "strip":
             hydro = self.hydrostatics
