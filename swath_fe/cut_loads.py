@@ -228,20 +228,6 @@ class _SectionCut:
         out[:, 2:5, :] += -w2 * I[None] + G[None] - H[None]
         return out
 
-    def unit_loads_pq(self, sol):
-        """``(unit_loads(sol, 'P'), unit_loads(sol, 'Q'))``, the same numbers,
-        from one product of the pressures with both sides' weights (each
-        column of a matrix product is its own sum over the panels)."""
-        if not hasattr(self, "_WPQ"):
-            self._WPQ = np.concatenate([self.WP, self.WQ], axis=1)  # (n_panels, 6)
-            self._WPQ.setflags(write=False)
-        w2 = (sol.omega**2)[:, None, None]
-        both = -(sol.pressure @ self._WPQ)  # (n_omega, 5, 6)
-        out_p, out_q = both[..., :3], both[..., 3:]
-        out_p[:, 2:5, :] += -w2 * self.IP[None] + self.GP[None] - self.HP[None]
-        out_q[:, 2:5, :] += -w2 * self.IQ[None] + self.GQ[None] - self.HQ[None]
-        return out_p, out_q
-
 
 @dataclass(frozen=True)
 class CutLoads:
@@ -310,14 +296,50 @@ class CutLoads:
         return {s: self.integrated[i, :, j, k] for j, s in enumerate(SOURCES)}
 
 
-#: Frequency-free parts of the cut loads (:class:`_SectionCut`), shared by every
-#: call with the same section geometry: the adaptive grid's batches, the sea
-#: states' linearisations and the damped and undamped copies of one section
-#: all rebuild the same ones.  Keyed on the bytes of every input they are
-#: built from (see :func:`_section_cut_key`), so a different hull, station,
-#: panel level, mass or cut can never get another's; least recently used out.
+class _StationCuts:
+    """The frequency-free parts of every cut of one single-level section, side
+    by side: the P sides of cuts 0 .. n-1, then their Q sides.
+
+    Attributes
+    ----------
+    W : (n_panels, 6 n_cut) float, read-only: pressure weights (:class:`_SectionCut` WP, WQ)
+    I, G, H : (3 modes, 6 n_cut) float, read-only: mass, gravity and hydrostatic unit loads
+    """
+
+    def __init__(self, sol, sm, cuts, rho: float, g: float, gravity: bool = True):
+        parts = [_SectionCut(sol, sm, cut, rho, g, gravity) for cut in cuts]
+        self.n_cut = len(parts)
+
+        def side_by_side(p_name, q_name):
+            a = np.concatenate([getattr(sc, p_name) for sc in parts] + [getattr(sc, q_name) for sc in parts], axis=1)
+            a.setflags(write=False)
+            return a
+
+        self.W = side_by_side("WP", "WQ")
+        self.I = side_by_side("IP", "IQ")
+        self.G = side_by_side("GP", "GQ")
+        self.H = side_by_side("HP", "HQ")
+
+    def unit_loads(self, sol) -> np.ndarray:
+        """(n_omega, 5 sources, 6 n_cut) complex: :meth:`_SectionCut.unit_loads`
+        of every cut, P sides then Q sides, from one product of the pressures
+        with all the weights (each column of a matrix product is its own sum
+        over the panels, so the numbers are those of one cut at a time)."""
+        w2 = (sol.omega**2)[:, None, None]
+        out = -(sol.pressure @ self.W)  # (n_omega, 5, 6 n_cut)
+        out[:, 2:5, :] += -w2 * self.I[None] + self.G[None] - self.H[None]
+        return out
+
+
+#: Frequency-free parts of the cut loads (:class:`_StationCuts`), shared by
+#: every call with the same section geometry: the adaptive grid's batches, the
+#: sea states' linearisations and the damped and undamped copies of one
+#: section all rebuild the same ones.  Keyed on the bytes of every input they
+#: are built from (see :func:`_station_cuts_key`), so a different hull,
+#: station, panel level, mass or cut can never get another's; least recently
+#: used out.
 _SECTION_CUTS: OrderedDict = OrderedDict()
-SECTION_CUT_CACHE_SIZE = 2048
+SECTION_CUT_CACHE_SIZE = 1024
 
 
 def _digest(values) -> bytes:
@@ -331,33 +353,41 @@ def _digest(values) -> bytes:
     return h.digest()
 
 
-def _section_cut_key(sol, sm, cut, rho, g, gravity) -> tuple:
-    """What a :class:`_SectionCut` depends on: the panels (end points,
-    collocation points, normals, lengths, bodies, sides), the contour segments,
-    every field of the section mass, the cut, rho, g and the gravity switch."""
+def _geometry_key(sol) -> tuple:
+    """What the cut weights take from a single-level solution: the panels (end
+    points, collocation points, normals, lengths, bodies, sides) and the
+    contour segments."""
     pan = sol.panels
-    geometry = [pan.start, pan.end, pan.midpoints, pan.normals, pan.lengths, pan.body, pan.positive_side,
-                *sol.segments]
-    mass = [np.asarray(getattr(sm, f.name), dtype=float) for f in dataclasses.fields(sm)]
-    return (type(sm).__qualname__, cut.kind, float(cut.value), float(rho), float(g), bool(gravity),
-            len(sol.segments), _digest(geometry), _digest(mass))
+    return len(sol.segments), _digest([pan.start, pan.end, pan.midpoints, pan.normals, pan.lengths, pan.body,
+                                       pan.positive_side, *sol.segments])
 
 
-def section_cut(sol, sm, cut: Cut, rho: float, g: float, gravity: bool = True) -> "_SectionCut":
-    """The frequency-free unit-load parts of one single-level section at one
-    cut, built once per distinct geometry (cached, see :data:`_SECTION_CUTS`).
-    Shared between callers: its arrays are read-only."""
+def _mass_key(sm) -> tuple:
+    """Every field of a section mass (a dataclass of numbers), and its type."""
+    return type(sm).__qualname__, _digest([np.asarray(getattr(sm, f.name), dtype=float) for f in dataclasses.fields(sm)])
+
+
+def _station_cuts_key(sol, sm, cuts, rho, g, gravity, mass_key=None) -> tuple:
+    """What a :class:`_StationCuts` depends on: the geometry of the solution,
+    the section mass, the cuts (kind and value), rho, g and the gravity switch."""
+    return (_geometry_key(sol), mass_key if mass_key is not None else _mass_key(sm),
+            tuple((c.kind, float(c.value)) for c in cuts), float(rho), float(g), bool(gravity))
+
+
+def station_cuts(sol, sm, cuts, rho: float, g: float, gravity: bool = True, *, mass_key=None) -> _StationCuts:
+    """The frequency-free unit-load parts of one single-level section at
+    ``cuts``, built once per distinct geometry, mass and cuts (cached, see
+    :data:`_SECTION_CUTS`).  Shared between callers: its arrays are read-only.
+    ``mass_key``: :func:`_mass_key` of ``sm`` when the caller has it."""
     try:
-        key = _section_cut_key(sol, sm, cut, rho, g, gravity)
+        key = _station_cuts_key(sol, sm, cuts, rho, g, gravity, mass_key)
     except (TypeError, ValueError):  # a mass model that is not a dataclass of numbers: not cached
-        return _SectionCut(sol, sm, cut, rho, g, gravity)
+        return _StationCuts(sol, sm, cuts, rho, g, gravity)
     hit = _SECTION_CUTS.get(key)
     if hit is not None:
         _SECTION_CUTS.move_to_end(key)
         return hit
-    sc = _SectionCut(sol, sm, cut, rho, g, gravity)
-    for a in (sc.WP, sc.WQ, sc.HP, sc.HQ, sc.IP, sc.IQ, sc.GP, sc.GQ, *sc.mass):
-        a.setflags(write=False)
+    sc = _StationCuts(sol, sm, cuts, rho, g, gravity)
     _SECTION_CUTS[key] = sc
     while len(_SECTION_CUTS) > SECTION_CUT_CACHE_SIZE:
         _SECTION_CUTS.popitem(last=False)
@@ -365,23 +395,23 @@ def section_cut(sol, sm, cut: Cut, rho: float, g: float, gravity: bool = True) -
 
 
 def clear_section_cut_cache() -> None:
-    """Forget every cached :class:`_SectionCut` (tests, memory)."""
+    """Forget every cached :class:`_StationCuts` (tests, memory)."""
     _SECTION_CUTS.clear()
 
 
-def _unit_loads(sol, sm, cut, gravity=True):
-    """Unit loads (P side, Q side) of one section at one cut, each
-    (n_omega, 5, 3) complex.  For a Richardson-extrapolated solution they are
-    extrapolated from the two levels' own panels and pressures, like every
-    other linear functional of the pressures (the mass and hydrostatic
-    terms are the same on both levels and pass through unchanged)."""
+def _unit_loads(sol, sm, cuts, gravity=True, mass_key=None):
+    """(n_omega, 5, 6 n_cut) complex unit loads of one section at every cut:
+    the P sides of the cuts (3 components each), then their Q sides.  For a
+    Richardson-extrapolated solution they are extrapolated from the two
+    levels' own panels and pressures, like every other linear functional of
+    the pressures (the mass and hydrostatic terms are the same on both levels
+    and pass through unchanged)."""
     if sol.levels:
         from .hydro.richardson import combine
 
-        (pc, qc), (pf, qf) = (_unit_loads(lv, sm, cut, gravity) for lv in sol.levels)
-        w = sol.richardson_weight
-        return combine(pf, pc, w)[0], combine(qf, qc, w)[0]
-    return section_cut(sol, sm, cut, sol.rho, sol.g, gravity).unit_loads_pq(sol)
+        coarse, fine = (_unit_loads(lv, sm, cuts, gravity, mass_key) for lv in sol.levels)
+        return combine(fine, coarse, sol.richardson_weight)[0]
+    return station_cuts(sol, sm, cuts, sol.rho, sol.g, gravity, mass_key=mass_key).unit_loads(sol)
 
 
 def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None, length=None,
@@ -436,8 +466,13 @@ def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None
             raise ValueError("cut_loads: section solutions and motions are on different frequency grids")
         eta = motions.local_2d(xs[s])  # (n_omega, 3)
         amp = np.concatenate([np.ones((nw, 2), dtype=complex), eta], axis=1)  # (n_omega, 5)
-        for ci, cut in enumerate(cuts):
-            unit_p, unit_q = _unit_loads(sol, sm, cut, body_axes_gravity)
+        try:
+            mkey = _mass_key(sm)
+        except (TypeError, ValueError):
+            mkey = None
+        unit = _unit_loads(sol, sm, cuts, body_axes_gravity, mkey)  # (n_omega, 5, 6 n_cut)
+        for ci in range(ncut):
+            unit_p, unit_q = unit[..., 3 * ci:3 * ci + 3], unit[..., 3 * (ncut + ci):3 * (ncut + ci) + 3]
             uP = unit_p * amp[:, :, None]
             uQ = -unit_q * amp[:, :, None]
             per[ci, s] = 0.5 * (uP + uQ)

@@ -2,8 +2,8 @@
 
 Three caches keep frequency-free or repeated work between calls:
 
-* :func:`swath_fe.cut_loads.section_cut` (the cut-load weights of a panel set,
-  contour, section mass and cut), keyed on the bytes of its inputs;
+* :func:`swath_fe.cut_loads.station_cuts` (the cut-load weights of a panel set,
+  contour, section mass and cuts), keyed on the bytes of its inputs;
 * the roll-damping panel terms of :mod:`swath_fe.roll_damping`, keyed on the
   bytes of the panel arrays;
 * :meth:`swath_fe.analysis.Analysis.sea_state_model`, per analysis, keyed on
