@@ -374,6 +374,15 @@ def _moments_and_parts(omega: Any, H: Any, spectrum: WaveSpectrum, orders: Seque
         def f_n(t: np.ndarray, n: float = n) -> np.ndarray:
             return spectrum(t) * t**n
 
+        # int f_n / (w - z) for each pole frequency and its conjugate, each
+        # computed once (every pole pair below needs two of them)
+        cauchy: dict = {}
+
+        def j_n(z: complex, f_n: Callable = f_n, fn_nodes: np.ndarray = fn_nodes, cauchy: dict = cauchy) -> complex:
+            if z not in cauchy:
+                cauchy[z] = _cauchy_integral(f_n, fn_nodes, x, w, z, a, b)
+            return cauchy[z]
+
         for k, pk in enumerate(poles):
             # Cross term 2 Re[conj(H_bg) R_k / (w - w_pk)] S w^n.
             def g(t: np.ndarray, f_n: Callable = f_n) -> np.ndarray:
@@ -384,8 +393,7 @@ def _moments_and_parts(omega: Any, H: Any, spectrum: WaveSpectrum, orders: Seque
             # Pole-pole terms conj(R_j) R_k / ((w - conj w_pj)(w - w_pk)) by partial fractions.
             for pj in poles:
                 za, zb = pj.omega_p.conjugate(), pk.omega_p
-                ja = _cauchy_integral(f_n, fn_nodes, x, w, za, a, b)
-                jb = _cauchy_integral(f_n, fn_nodes, x, w, zb, a, b)
+                ja, jb = j_n(za), j_n(zb)
                 m += (pj.residue.conjugate() * pk.residue * (ja - jb) / (za - zb)).real
         out[i] = m
         bg[i] = m_bg
