@@ -182,11 +182,15 @@ class CalculixExporter(Exporter):
             # OP=NEW still has to clear the previous step's pressures.
             nz = np.array([0])
         eid = mesh.element_ids
-        lines += [f"{eid[i]}, P, {FLOAT.format(-p[i])}" for i in nz]
+        # tolist(): Python ints and floats, formatted like the numpy scalars, a
+        # few times faster over the ~10^4 faces of a case
+        lines += [f"{e}, P, {FLOAT.format(v)}" for e, v in zip(np.asarray(eid)[nz].tolist(), (-p[nz]).tolist())]
         lines.append("*CLOAD, OP=NEW")
         F = case.nodal_force
         nid = mesh.node_ids
-        cl = [f"{nid[n]}, {d + 1}, {FLOAT.format(F[n, d])}" for n, d in zip(*np.nonzero(F))]
+        rows, cols = np.nonzero(F)
+        cl = [f"{n}, {d}, {FLOAT.format(v)}"
+              for n, d, v in zip(np.asarray(nid)[rows].tolist(), (cols + 1).tolist(), F[rows, cols].tolist())]
         lines += cl or [f"{nid[0]}, 1, {FLOAT.format(0.0)}"]
         return "\n".join(lines) + "\n"
 
@@ -203,7 +207,8 @@ class CalculixExporter(Exporter):
             f"** phase reference: {case_set.metadata.get('phase_reference', '')}",
             "** units: m, N, Pa, kg; pressure sign: P = -face_pressure (face_pressure positive into the hull)",
             "*NODE, NSET=NALL")]
-        L += [f"{i}, {FLOAT.format(x)}, {FLOAT.format(y)}, {FLOAT.format(z)}" for i, (x, y, z) in zip(nid, mesh.points)]
+        L += [f"{i}, {FLOAT.format(x)}, {FLOAT.format(y)}, {FLOAT.format(z)}"
+              for i, (x, y, z) in zip(np.asarray(nid).tolist(), np.asarray(mesh.points).tolist())]
         block_sets = []
         for k, (cell_type, conn, sl) in enumerate(mesh.iter_blocks()):
             etype = "S3" if cell_type == "tri" else quad_element
