@@ -281,6 +281,9 @@ class Analysis:
     # the grid): the summary, the design wave and the report's figure ask for
     # the same sea states
     _sea_state_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    # the undamped strip terms every sea state's linearisation starts from
+    # (roll_damping.strip_terms of strips_undamped), built on the first one
+    _sea_state_terms: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def at(self, omega, model: str = "strip") -> FrequencyResponse:
         """The section solutions, motions and cut loads at any frequencies.
@@ -430,8 +433,13 @@ class Analysis:
         base = self.strips_undamped if self.strips_undamped is not None else self.strips
         if model == "strip":
             hydro = self.hydrostatics
-            damped, mot, lin = damp_strip(base, self.mass, cfg, volume_zb=hydro.volume * hydro.vcb,
-                                          spectrum_values=S)
+            vzb = hydro.volume * hydro.vcb
+            if "strip" not in self._sea_state_terms:
+                from .roll_damping import strip_terms
+
+                self._sea_state_terms["strip"] = strip_terms(base, self.mass, volume_zb=vzb)
+            damped, mot, lin = damp_strip(base, self.mass, cfg, volume_zb=vzb, spectrum_values=S,
+                                          terms=self._sea_state_terms["strip"])
             x = np.asarray(base.x)
             dx = np.asarray(base.dx)
             loads = cut_loads(damped.solutions, self.mass.sections, mot, x=x, dx=dx, cuts=self.settings.cuts)

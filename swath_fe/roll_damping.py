@@ -469,7 +469,40 @@ def strip_damping_matrix(strips) -> np.ndarray:
     return D
 
 
-def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitude=None, spectrum_values=None):
+@dataclass(frozen=True)
+class StripTerms:
+    """The undamped strip model's terms that every linearisation of its roll
+    damping starts from (what :func:`strip_terms` returns).
+
+    Attributes
+    ----------
+    M, C : (5, 5) float: mass and restoring (modes 2..6)
+    A, B : (n_omega, 5, 5) float: added mass and damping
+    F : (n_omega, 5) complex: excitation per unit wave amplitude
+    D : (n_omega, 5, 5) float: damping per unit beta (:func:`strip_damping_matrix`)
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    F: np.ndarray
+    D: np.ndarray
+
+
+def strip_terms(strips, ship, *, volume_zb=None) -> StripTerms:
+    """:class:`StripTerms` of undamped strips (see :func:`damp_strip`): the
+    same for every sea state, so a caller that linearises many can build
+    them once."""
+    from .motions import strip_matrices
+
+    sol0 = strips.solutions[0]
+    M, C, A, B, F = strip_matrices(strips, ship, rho=sol0.rho, g=sol0.g, volume_zb=volume_zb)
+    return StripTerms(M, C, A, B, F, strip_damping_matrix(strips))
+
+
+def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitude=None, spectrum_values=None,
+               terms: StripTerms | None = None):
     """The strip model with viscous roll damping.
 
     Parameters
@@ -482,21 +515,25 @@ def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitud
         Regular waves of this amplitude (default ``cfg.reference_amplitude``).
     spectrum_values : (n_omega,) float, optional
         Wave spectrum S(w) on the grid: stochastic linearisation instead.
+    terms : StripTerms, optional
+        ``strip_terms(strips, ship, volume_zb=volume_zb)`` when the caller
+        has it (default: computed here); it must be of these strips, ship
+        and volume_zb.
 
     Returns
     -------
     (StripSolution with damped sections, Motions, Linearisation or None when
     the damping is off)
     """
-    from .motions import impedance, solve_strip, strip_matrices
+    from .motions import impedance, solve_strip
 
     if not cfg.enabled:
         return strips, solve_strip(strips, ship, volume_zb=volume_zb), None
-    sol0 = strips.solutions[0]
-    rho, g = sol0.rho, sol0.g
-    M, C, A, B, F = strip_matrices(strips, ship, rho=rho, g=g, volume_zb=volume_zb)
+    rho = strips.solutions[0].rho
+    if terms is None:
+        terms = strip_terms(strips, ship, volume_zb=volume_zb)
+    M, C, A, B, F, D = terms.M, terms.C, terms.A, terms.B, terms.F, terms.D
     w = strips.omega
-    D = strip_damping_matrix(strips)
     b1 = linear_b1(cfg, M, A, C, w)
     Z0 = impedance(w, M, A, B, C)
     if spectrum_values is None:
