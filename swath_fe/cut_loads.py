@@ -32,6 +32,12 @@ Components: ``V2`` (horizontal force, the sideload), ``V3`` (vertical
 shear), ``M`` (transverse, splitting, bending moment), per unit wave
 amplitude; per unit length for each station and integrated over the length.
 
+The frequency-free part of each station's loads (pressure weights, mass,
+gravity and hydrostatic unit loads at every cut) does not change between the
+adaptive grid's batches, the damped and undamped copies of a section or the
+sea states' linearisations; it is built once and cached on the bytes of the
+panels, contour, section mass and cuts (:func:`station_cuts`).
+
 May import numpy, the ground floor, :mod:`swath_fe.hydro` and :mod:`swath_fe.motions`;
 never the analysis, load cases or CLI above it.
 """
