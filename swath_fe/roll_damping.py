@@ -498,7 +498,10 @@ def strip_terms(strips, ship, *, volume_zb=None) -> StripTerms:
 
     sol0 = strips.solutions[0]
     M, C, A, B, F = strip_matrices(strips, ship, rho=sol0.rho, g=sol0.g, volume_zb=volume_zb)
-    return StripTerms(M, C, A, B, F, strip_damping_matrix(strips))
+    out = StripTerms(M, C, A, B, F, strip_damping_matrix(strips))
+    for a in (out.M, out.C, out.A, out.B, out.F, out.D):
+        a.setflags(write=False)  # shared by every linearisation that is given them
+    return out
 
 
 def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitude=None, spectrum_values=None,
