@@ -277,6 +277,13 @@ class Analysis:
     # answers of at(), keyed on (model, the frequencies' bytes); not an init
     # field, so dataclasses.replace() starts an empty one
     _at_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    # answers of sea_state_model(), keyed on (model, the spectrum's values on
+    # the grid): the summary, the design wave and the report's figure ask for
+    # the same sea states
+    _sea_state_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    # the undamped strip terms every sea state's linearisation starts from
+    # (roll_damping.strip_terms of strips_undamped), built on the first one
+    _sea_state_terms: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def at(self, omega, model: str = "strip") -> FrequencyResponse:
         """The section solutions, motions and cut loads at any frequencies.
@@ -397,7 +404,10 @@ class Analysis:
         Returns
         -------
         (Motions, CutLoads, Linearisation or None); the analysis' own
-        transfer functions when the damping is off.
+        transfer functions when the damping is off.  Cached on the model and
+        the exact bits of ``spectrum(omega)`` (everything else is the
+        analysis' own), so equal sea states are linearised once; the answer
+        is shared by equal requests: do not modify its arrays.
         """
         cfg = self.settings.roll_damping
         if model not in ("strip", "2d"):
@@ -407,11 +417,28 @@ class Analysis:
             return (self.motions, self.loads, self.roll_linearisation) if model == "strip" else \
                 (self.motions_2d, self.loads_2d, self.roll_linearisation_2d)
         S = np.asarray(spectrum(self.omega), dtype=float)
+        key = (model, S.shape, S.tobytes())
+        hit = self._sea_state_cache.get(key)
+        if hit is None:
+            hit = self._sea_state_model(S, model)
+            while self._sea_state_cache and len(self._sea_state_cache) >= AT_CACHE_SIZE:
+                self._sea_state_cache.pop(next(iter(self._sea_state_cache)))
+            self._sea_state_cache[key] = hit
+        return hit
+
+    def _sea_state_model(self, S, model):
+        """:meth:`sea_state_model` for the spectrum values ``S`` (n_omega,) on the grid."""
+        cfg = self.settings.roll_damping
         base = self.strips_undamped if self.strips_undamped is not None else self.strips
         if model == "strip":
             hydro = self.hydrostatics
-            damped, mot, lin = damp_strip(base, self.mass, cfg, volume_zb=hydro.volume * hydro.vcb,
-                                          spectrum_values=S)
+            vzb = hydro.volume * hydro.vcb
+            if "strip" not in self._sea_state_terms:
+                from .roll_damping import strip_terms
+
+                self._sea_state_terms["strip"] = strip_terms(base, self.mass, volume_zb=vzb)
+            damped, mot, lin = damp_strip(base, self.mass, cfg, volume_zb=vzb, spectrum_values=S,
+                                          terms=self._sea_state_terms["strip"])
             x = np.asarray(base.x)
             dx = np.asarray(base.dx)
             loads = cut_loads(damped.solutions, self.mass.sections, mot, x=x, dx=dx, cuts=self.settings.cuts)

@@ -32,13 +32,22 @@ Components: ``V2`` (horizontal force, the sideload), ``V3`` (vertical
 shear), ``M`` (transverse, splitting, bending moment), per unit wave
 amplitude; per unit length for each station and integrated over the length.
 
+The frequency-free part of each station's loads (pressure weights, mass,
+gravity and hydrostatic unit loads at every cut) does not change between the
+adaptive grid's batches, the damped and undamped copies of a section or the
+sea states' linearisations; it is built once and cached on the bytes of the
+panels, contour, section mass and cuts (:func:`station_cuts`).
+
 May import numpy, the ground floor, :mod:`swath_fe.hydro` and :mod:`swath_fe.motions`;
 never the analysis, load cases or CLI above it.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import logging
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -293,20 +302,122 @@ class CutLoads:
         return {s: self.integrated[i, :, j, k] for j, s in enumerate(SOURCES)}
 
 
-def _unit_loads(sol, sm, cut, gravity=True):
-    """Unit loads (P side, Q side) of one section at one cut, each
-    (n_omega, 5, 3) complex.  For a Richardson-extrapolated solution they are
-    extrapolated from the two levels' own panels and pressures, like every
-    other linear functional of the pressures (the mass and hydrostatic
-    terms are the same on both levels and pass through unchanged)."""
+class _StationCuts:
+    """The frequency-free parts of every cut of one single-level section, side
+    by side: the P sides of cuts 0 .. n-1, then their Q sides.
+
+    Attributes
+    ----------
+    W : (n_panels, 6 n_cut) float, read-only: pressure weights (:class:`_SectionCut` WP, WQ)
+    I, G, H : (3 modes, 6 n_cut) float, read-only: mass, gravity and hydrostatic unit loads
+    """
+
+    def __init__(self, sol, sm, cuts, rho: float, g: float, gravity: bool = True):
+        parts = [_SectionCut(sol, sm, cut, rho, g, gravity) for cut in cuts]
+        self.n_cut = len(parts)
+
+        def side_by_side(p_name, q_name):
+            a = np.concatenate([getattr(sc, p_name) for sc in parts] + [getattr(sc, q_name) for sc in parts], axis=1)
+            a.setflags(write=False)
+            return a
+
+        self.W = side_by_side("WP", "WQ")
+        self.I = side_by_side("IP", "IQ")
+        self.G = side_by_side("GP", "GQ")
+        self.H = side_by_side("HP", "HQ")
+
+    def unit_loads(self, sol) -> np.ndarray:
+        """(n_omega, 5 sources, 6 n_cut) complex: :meth:`_SectionCut.unit_loads`
+        of every cut, P sides then Q sides, from one product of the pressures
+        with all the weights (each column of a matrix product is its own sum
+        over the panels, so the numbers are those of one cut at a time)."""
+        w2 = (sol.omega**2)[:, None, None]
+        out = -(sol.pressure @ self.W)  # (n_omega, 5, 6 n_cut)
+        out[:, 2:5, :] += -w2 * self.I[None] + self.G[None] - self.H[None]
+        return out
+
+
+#: Frequency-free parts of the cut loads (:class:`_StationCuts`), shared by
+#: every call with the same section geometry: the adaptive grid's batches, the
+#: sea states' linearisations and the damped and undamped copies of one
+#: section all rebuild the same ones.  Keyed on the bytes of every input they
+#: are built from (see :func:`_station_cuts_key`), so a different hull,
+#: station, panel level, mass or cut can never get another's; least recently
+#: used out.
+_SECTION_CUTS: OrderedDict = OrderedDict()
+SECTION_CUT_CACHE_SIZE = 1024
+
+
+def _digest(values) -> bytes:
+    """A 20-byte digest of a sequence of arrays and scalars: their dtypes,
+    shapes and bytes (so 1.0 and 1 differ, and so do shapes of equal bytes)."""
+    h = hashlib.blake2b(digest_size=20)
+    for v in values:
+        a = np.ascontiguousarray(v)
+        h.update(f"{a.dtype.str}{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.digest()
+
+
+def _geometry_key(sol) -> tuple:
+    """What the cut weights take from a single-level solution: the panels (end
+    points, collocation points, normals, lengths, bodies, sides) and the
+    contour segments."""
+    pan = sol.panels
+    return len(sol.segments), _digest([pan.start, pan.end, pan.midpoints, pan.normals, pan.lengths, pan.body,
+                                       pan.positive_side, *sol.segments])
+
+
+def _mass_key(sm) -> tuple:
+    """Every field of a section mass (a dataclass of numbers), and its type."""
+    return type(sm).__qualname__, _digest([np.asarray(getattr(sm, f.name), dtype=float) for f in dataclasses.fields(sm)])
+
+
+def _station_cuts_key(sol, sm, cuts, rho, g, gravity, mass_key=None) -> tuple:
+    """What a :class:`_StationCuts` depends on: the geometry of the solution,
+    the section mass, the cuts (kind and value), rho, g and the gravity switch."""
+    return (_geometry_key(sol), mass_key if mass_key is not None else _mass_key(sm),
+            tuple((c.kind, float(c.value)) for c in cuts), float(rho), float(g), bool(gravity))
+
+
+def station_cuts(sol, sm, cuts, rho: float, g: float, gravity: bool = True, *, mass_key=None) -> _StationCuts:
+    """The frequency-free unit-load parts of one single-level section at
+    ``cuts``, built once per distinct geometry, mass and cuts (cached, see
+    :data:`_SECTION_CUTS`).  Shared between callers: its arrays are read-only.
+    ``mass_key``: :func:`_mass_key` of ``sm`` when the caller has it."""
+    try:
+        key = _station_cuts_key(sol, sm, cuts, rho, g, gravity, mass_key)
+    except (TypeError, ValueError):  # a mass model that is not a dataclass of numbers: not cached
+        return _StationCuts(sol, sm, cuts, rho, g, gravity)
+    hit = _SECTION_CUTS.get(key)
+    if hit is not None:
+        _SECTION_CUTS.move_to_end(key)
+        return hit
+    sc = _StationCuts(sol, sm, cuts, rho, g, gravity)
+    _SECTION_CUTS[key] = sc
+    while len(_SECTION_CUTS) > SECTION_CUT_CACHE_SIZE:
+        _SECTION_CUTS.popitem(last=False)
+    return sc
+
+
+def clear_section_cut_cache() -> None:
+    """Forget every cached :class:`_StationCuts` (tests, memory)."""
+    _SECTION_CUTS.clear()
+
+
+def _unit_loads(sol, sm, cuts, gravity=True, mass_key=None):
+    """(n_omega, 5, 6 n_cut) complex unit loads of one section at every cut:
+    the P sides of the cuts (3 components each), then their Q sides.  For a
+    Richardson-extrapolated solution they are extrapolated from the two
+    levels' own panels and pressures, like every other linear functional of
+    the pressures (the mass and hydrostatic terms are the same on both levels
+    and pass through unchanged)."""
     if sol.levels:
         from .hydro.richardson import combine
 
-        (pc, qc), (pf, qf) = (_unit_loads(lv, sm, cut, gravity) for lv in sol.levels)
-        w = sol.richardson_weight
-        return combine(pf, pc, w)[0], combine(qf, qc, w)[0]
-    sc = _SectionCut(sol, sm, cut, sol.rho, sol.g, gravity)
-    return sc.unit_loads(sol, "P"), sc.unit_loads(sol, "Q")
+        coarse, fine = (_unit_loads(lv, sm, cuts, gravity, mass_key) for lv in sol.levels)
+        return combine(fine, coarse, sol.richardson_weight)[0]
+    return station_cuts(sol, sm, cuts, sol.rho, sol.g, gravity, mass_key=mass_key).unit_loads(sol)
 
 
 def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None, length=None,
@@ -361,8 +472,13 @@ def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None
             raise ValueError("cut_loads: section solutions and motions are on different frequency grids")
         eta = motions.local_2d(xs[s])  # (n_omega, 3)
         amp = np.concatenate([np.ones((nw, 2), dtype=complex), eta], axis=1)  # (n_omega, 5)
-        for ci, cut in enumerate(cuts):
-            unit_p, unit_q = _unit_loads(sol, sm, cut, body_axes_gravity)
+        try:
+            mkey = _mass_key(sm)
+        except (TypeError, ValueError):
+            mkey = None
+        unit = _unit_loads(sol, sm, cuts, body_axes_gravity, mkey)  # (n_omega, 5, 6 n_cut)
+        for ci in range(ncut):
+            unit_p, unit_q = unit[..., 3 * ci:3 * ci + 3], unit[..., 3 * (ncut + ci):3 * (ncut + ci) + 3]
             uP = unit_p * amp[:, :, None]
             uQ = -unit_q * amp[:, :, None]
             per[ci, s] = 0.5 * (uP + uQ)

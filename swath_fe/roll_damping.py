@@ -61,7 +61,9 @@ May import numpy, :mod:`swath_fe.hydro.richardson` and :mod:`swath_fe.motions`.
 
 from __future__ import annotations
 
+import hashlib
 import math
+from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -128,6 +130,65 @@ class RollDampingConfig:
 UNDAMPED = RollDampingConfig(linear_fraction=0.0, drag_coefficient=0.0)
 
 
+#: Frequency-free panel sums of the drag pressure (:func:`_panel_terms`), one
+#: entry per distinct panel set: every linearisation (each adaptive-grid batch,
+#: each sea state) damps the same sections again.  Keyed on the bytes of the
+#: panel arrays they are computed from, so another section, level or hull
+#: never gets them; least recently used out.
+_PANEL_TERMS: OrderedDict = OrderedDict()
+PANEL_TERMS_CACHE_SIZE = 1024
+
+
+def _panels_key(panels) -> bytes:
+    """Digest of what :func:`_panel_terms` reads: collocation points, normals,
+    lengths, body indices and sides of the panels (dtypes and shapes included)."""
+    h = hashlib.blake2b(digest_size=20)
+    for v in (panels.midpoints, panels.normals, panels.lengths, panels.body, panels.positive_side):
+        a = np.ascontiguousarray(v)
+        h.update(f"{a.dtype.str}{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.digest()
+
+
+def _panel_terms(panels) -> dict:
+    """The frequency-free terms of the drag pressure on one panel set, cached.
+
+    Returns a dict of read-only arrays: ``s`` (n,) and ``d`` (3,) of
+    :func:`contour_roll_shape`; ``res6`` (6,), s @ force_weights; ``Wf``
+    (n, 6) the force weights, ``G`` (n, 6) = Wf / L, ``pinvT`` (6, 6) the
+    transposed pseudo-inverse of Wf^T G (rcond 1e-12) and ``GT`` (6, n)
+    complex, C order: G^T as the complex matmul reads it (the same numbers
+    numpy casts to at each call, without the cast).
+    """
+    key = _panels_key(panels)
+    hit = _PANEL_TERMS.get(key)
+    if hit is not None:
+        _PANEL_TERMS.move_to_end(key)
+        return hit
+    from .hydro.richardson import force_weights
+
+    n = panels.generalized_normals()  # (n_panels, 3)
+    # the real contour only (not the 2D model's virtual waterplane panels)
+    s = np.where(panels.body >= 0, np.abs(n[:, 2]) * n[:, 2], 0.0)
+    d = np.einsum("p,pi,p->i", s, n, panels.lengths)
+    Wf = force_weights(panels)
+    G = Wf / panels.lengths[:, None]
+    A = Wf.T @ G
+    out = {"s": s, "d": d, "res6": s @ Wf, "Wf": Wf, "G": G, "pinvT": np.linalg.pinv(A, rcond=1e-12).T,
+           "GT": np.ascontiguousarray(G.T.astype(complex))}
+    for a in out.values():
+        a.setflags(write=False)
+    _PANEL_TERMS[key] = out
+    while len(_PANEL_TERMS) > PANEL_TERMS_CACHE_SIZE:
+        _PANEL_TERMS.popitem(last=False)
+    return out
+
+
+def clear_panel_terms_cache() -> None:
+    """Forget every cached :func:`_panel_terms` entry (tests, memory)."""
+    _PANEL_TERMS.clear()
+
+
 def contour_roll_shape(sol):
     """Shape of the drag pressure on a section's panels.
 
@@ -139,11 +200,8 @@ def contour_roll_shape(sol):
     d : (3,) float, m^4: sum_p s_p n_i,p L_p for i = sway, heave, roll (the
         damping column per unit beta); d[2] = oint |n4|^3 dl
     """
-    n = sol.panels.generalized_normals()  # (n_panels, 3)
-    # the real contour only (not the 2D model's virtual waterplane panels)
-    s = np.where(sol.panels.body >= 0, np.abs(n[:, 2]) * n[:, 2], 0.0)
-    d = np.einsum("p,pi,p->i", s, n, sol.panels.lengths)
-    return s, d
+    t = _panel_terms(sol.panels)
+    return t["s"], t["d"]
 
 
 def roll_damping_column(sol) -> np.ndarray:
@@ -197,19 +255,16 @@ def with_roll_damping(sol, beta):
         # the smallest smooth correction (a . (n2, n3, n4), on the whole
         # section and on its y > 0 part) making the fine panels' resultants the
         # combination of the levels' ones, as hydro.richardson.consistent_pressure does
-        from .hydro.richardson import force_weights, combine
+        from .hydro.richardson import combine
 
         def res6(lv):
-            sh, _ = contour_roll_shape(lv)
-            return sh @ force_weights(lv.panels)  # (6,)
+            return _panel_terms(lv.panels)["res6"]  # (6,)
 
         t6 = combine(*(np.broadcast_to(res6(lv), (sol.omega.size, 6)) for lv in (levels[1], levels[0])),
                      sol.richardson_weight)[0]
-        Wf = force_weights(sol.panels)
-        G = Wf / sol.panels.lengths[:, None]
-        A = Wf.T @ G
-        resid = 1j * (sol.omega * beta)[:, None] * (t6 - s @ Wf)  # (n_omega, 6)
-        p[:, 4, :] += (resid @ np.linalg.pinv(A, rcond=1e-12).T) @ G.T
+        terms = _panel_terms(sol.panels)
+        resid = 1j * (sol.omega * beta)[:, None] * (t6 - s @ terms["Wf"])  # (n_omega, 6)
+        p[:, 4, :] += (resid @ terms["pinvT"]) @ terms["GT"]
     B = sol.damping.copy()
     B[:, :, ROLL] += dB
     if levels:
@@ -414,7 +469,43 @@ def strip_damping_matrix(strips) -> np.ndarray:
     return D
 
 
-def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitude=None, spectrum_values=None):
+@dataclass(frozen=True)
+class StripTerms:
+    """The undamped strip model's terms that every linearisation of its roll
+    damping starts from (what :func:`strip_terms` returns).
+
+    Attributes
+    ----------
+    M, C : (5, 5) float: mass and restoring (modes 2..6)
+    A, B : (n_omega, 5, 5) float: added mass and damping
+    F : (n_omega, 5) complex: excitation per unit wave amplitude
+    D : (n_omega, 5, 5) float: damping per unit beta (:func:`strip_damping_matrix`)
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    F: np.ndarray
+    D: np.ndarray
+
+
+def strip_terms(strips, ship, *, volume_zb=None) -> StripTerms:
+    """:class:`StripTerms` of undamped strips (see :func:`damp_strip`): the
+    same for every sea state, so a caller that linearises many can build
+    them once."""
+    from .motions import strip_matrices
+
+    sol0 = strips.solutions[0]
+    M, C, A, B, F = strip_matrices(strips, ship, rho=sol0.rho, g=sol0.g, volume_zb=volume_zb)
+    out = StripTerms(M, C, A, B, F, strip_damping_matrix(strips))
+    for a in (out.M, out.C, out.A, out.B, out.F, out.D):
+        a.setflags(write=False)  # shared by every linearisation that is given them
+    return out
+
+
+def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitude=None, spectrum_values=None,
+               terms: StripTerms | None = None):
     """The strip model with viscous roll damping.
 
     Parameters
@@ -427,21 +518,25 @@ def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitud
         Regular waves of this amplitude (default ``cfg.reference_amplitude``).
     spectrum_values : (n_omega,) float, optional
         Wave spectrum S(w) on the grid: stochastic linearisation instead.
+    terms : StripTerms, optional
+        ``strip_terms(strips, ship, volume_zb=volume_zb)`` when the caller
+        has it (default: computed here); it must be of these strips, ship
+        and volume_zb.
 
     Returns
     -------
     (StripSolution with damped sections, Motions, Linearisation or None when
     the damping is off)
     """
-    from .motions import impedance, solve_strip, strip_matrices
+    from .motions import impedance, solve_strip
 
     if not cfg.enabled:
         return strips, solve_strip(strips, ship, volume_zb=volume_zb), None
-    sol0 = strips.solutions[0]
-    rho, g = sol0.rho, sol0.g
-    M, C, A, B, F = strip_matrices(strips, ship, rho=rho, g=g, volume_zb=volume_zb)
+    rho = strips.solutions[0].rho
+    if terms is None:
+        terms = strip_terms(strips, ship, volume_zb=volume_zb)
+    M, C, A, B, F, D = terms.M, terms.C, terms.A, terms.B, terms.F, terms.D
     w = strips.omega
-    D = strip_damping_matrix(strips)
     b1 = linear_b1(cfg, M, A, C, w)
     Z0 = impedance(w, M, A, B, C)
     if spectrum_values is None:
