@@ -253,21 +253,32 @@ def resonance_mask(omega, resonances, n_widths: float = 5.0, rel_band: float = 0
     return mask
 
 
+def running_median(x, width: int) -> np.ndarray:
+    """Running median of ``x`` ((n,) float) over ``width`` (odd) points, the
+    ends padded with zeros: what ``scipy.signal.medfilt(x, width)`` returns,
+    without importing scipy.signal (0.4-0.9 s of every run's start-up for
+    this one call)."""
+    x = np.asarray(x, dtype=float)
+    if width % 2 != 1 or width < 1:
+        raise ValueError(f"running_median: width must be a positive odd integer, got {width!r}")
+    h = width // 2
+    padded = np.concatenate([np.zeros(h), x, np.zeros(h)])
+    return np.median(np.lib.stride_tricks.sliding_window_view(padded, width), axis=-1)
+
+
 def diffraction_peak(omega, response, resonances=(), n_widths: float = 5.0, rel_band: float = 0.0) -> int:
     """Index of the broad diffraction peak of |response|: the largest value
     outside the resonance neighbourhoods (see :func:`resonance_mask`) and
     away from isolated spikes (points more than 1.5 times the 5-point running
     median: near-trapped modes of other stations that the grid does not
     resolve)."""
-    from scipy.signal import medfilt
-
     mag = np.abs(np.asarray(response))
     keep = ~resonance_mask(omega, resonances, n_widths, rel_band)
     if not keep.any():
         raise ValueError("every frequency lies within a resonance neighbourhood")
     idx = np.flatnonzero(keep)
     if idx.size >= 5:
-        spike = mag[idx] > 1.5 * medfilt(mag[idx], 5)
+        spike = mag[idx] > 1.5 * running_median(mag[idx], 5)
         if (~spike).any():
             idx = idx[~spike]
     return int(idx[np.argmax(mag[idx])])

@@ -148,3 +148,23 @@ def test_closing_metrics_on_synthetic_analysis():
     assert m["heave_period_table4"] == 10.0
     assert m["roll_lambda_over_bm"] == pytest.approx(9.81 * 400 / (2 * math.pi) / 30.0)
     assert math.isnan(rs.closing_metrics(a)["heave_period_table4"])
+
+
+def test_running_median_is_scipy_medfilt():
+    # diffraction_peak's spike filter: the same values as scipy.signal.medfilt
+    # (zero-padded ends), which it no longer imports
+    import warnings
+
+    from scipy.signal import medfilt
+
+    from swath_fe.curphey_lee_scales import running_median
+
+    rng = np.random.default_rng(3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # medfilt warns when the kernel exceeds the data
+        for n in (1, 2, 4, 5, 6, 31, 197):
+            x = rng.random(n) * 10.0
+            for width in (1, 3, 5):
+                np.testing.assert_array_equal(running_median(x, width), medfilt(x, width))
+    with pytest.raises(ValueError, match="odd"):
+        running_median(np.ones(4), 4)
