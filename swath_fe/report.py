@@ -57,7 +57,13 @@ def _damping_sentence(analysis) -> str:
 
 
 def _xlabel(analysis) -> str:
-    return f"wavelength / B_m  (B_m = {analysis.b_m:.3g} m, maximum overall beam)"
+    # short: three panels side by side share the figure's width, and the
+    # long form ran into its neighbours' labels; B_m itself is in the title
+    return r"wavelength / $B_m$"
+
+
+def _bm_note(analysis) -> str:
+    return f"$B_m$ = {analysis.b_m:.3g} m, the maximum overall beam"
 
 
 def _mark_resonances(ax, analysis):
@@ -119,7 +125,8 @@ def figure_motions(analysis) -> str:
         ax.set_xscale("log")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle("Motion RAOs in beam waves (bands: estimated discretisation error; red: 2D gap resonances)")
+    fig.suptitle("Motion RAOs in beam waves (bands: estimated discretisation error; red: 2D gap resonances)\n"
+                 + _bm_note(analysis), fontsize=10)
     fig.tight_layout()
     return _png(fig)
 
@@ -146,7 +153,7 @@ def figure_loads(analysis) -> str:
         ax.grid(alpha=0.3, which="both")
     axes[0].legend(fontsize=7)
     fig.suptitle("Cross-structure load transfer functions, integrated over the length "
-                 "(bands: estimated discretisation error)")
+                 "(bands: estimated discretisation error)\n" + _bm_note(analysis), fontsize=10)
     fig.tight_layout()
     return _png(fig)
 
