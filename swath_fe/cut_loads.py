@@ -47,11 +47,11 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import logging
-from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .caching import BoundedCache
 from .conventions import COMPONENTS, SOURCES, STANDARD_CUTS
 from .motions import Motions, hydrostatic_elements, mode_shapes_2d
 
@@ -344,8 +344,8 @@ class _StationCuts:
 #: are built from (see :func:`_station_cuts_key`), so a different hull,
 #: station, panel level, mass or cut can never get another's; least recently
 #: used out.
-_SECTION_CUTS: OrderedDict = OrderedDict()
 SECTION_CUT_CACHE_SIZE = 1024
+_SECTION_CUTS = BoundedCache(SECTION_CUT_CACHE_SIZE)
 
 
 def _digest(values) -> bytes:
@@ -391,13 +391,8 @@ def station_cuts(sol, sm, cuts, rho: float, g: float, gravity: bool = True, *, m
         return _StationCuts(sol, sm, cuts, rho, g, gravity)
     hit = _SECTION_CUTS.get(key)
     if hit is not None:
-        _SECTION_CUTS.move_to_end(key)
         return hit
-    sc = _StationCuts(sol, sm, cuts, rho, g, gravity)
-    _SECTION_CUTS[key] = sc
-    while len(_SECTION_CUTS) > SECTION_CUT_CACHE_SIZE:
-        _SECTION_CUTS.popitem(last=False)
-    return sc
+    return _SECTION_CUTS.put(key, _StationCuts(sol, sm, cuts, rho, g, gravity))
 
 
 def clear_section_cut_cache() -> None:

@@ -56,17 +56,19 @@ scatter widely at such KC.  Use roll-decay data of the actual design when
 available.  ``drag_coefficient = 0`` and ``linear_fraction = 0`` give the
 undamped potential-flow result, which the report (``report.html``) states.
 
-May import numpy, :mod:`swath_fe.hydro.richardson` and :mod:`swath_fe.motions`.
+May import numpy, the ground floor (:mod:`swath_fe.caching`), :mod:`swath_fe.hydro.richardson` and
+:mod:`swath_fe.motions`.
 """
 
 from __future__ import annotations
 
 import hashlib
 import math
-from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
+
+from .caching import BoundedCache
 
 DEFAULT_LINEAR_FRACTION = 0.0
 DEFAULT_DRAG_COEFFICIENT = 1.0
@@ -135,8 +137,8 @@ UNDAMPED = RollDampingConfig(linear_fraction=0.0, drag_coefficient=0.0)
 #: each sea state) damps the same sections again.  Keyed on the bytes of the
 #: panel arrays they are computed from, so another section, level or hull
 #: never gets them; least recently used out.
-_PANEL_TERMS: OrderedDict = OrderedDict()
 PANEL_TERMS_CACHE_SIZE = 1024
+_PANEL_TERMS = BoundedCache(PANEL_TERMS_CACHE_SIZE)
 
 
 def _panels_key(panels) -> bytes:
@@ -163,7 +165,6 @@ def _panel_terms(panels) -> dict:
     key = _panels_key(panels)
     hit = _PANEL_TERMS.get(key)
     if hit is not None:
-        _PANEL_TERMS.move_to_end(key)
         return hit
     from .hydro.richardson import force_weights
 
@@ -178,10 +179,7 @@ def _panel_terms(panels) -> dict:
            "GT": np.ascontiguousarray(G.T.astype(complex))}
     for a in out.values():
         a.setflags(write=False)
-    _PANEL_TERMS[key] = out
-    while len(_PANEL_TERMS) > PANEL_TERMS_CACHE_SIZE:
-        _PANEL_TERMS.popitem(last=False)
-    return out
+    return _PANEL_TERMS.put(key, out)
 
 
 def clear_panel_terms_cache() -> None:

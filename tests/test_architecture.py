@@ -2,7 +2,7 @@
 
 * no module imports a private name (``_x``) or a private module from another module
   of the project: what is shared is public;
-* the ground floor (conventions, validators, files, procpool) imports nothing of the
+* the ground floor (conventions, validators, files, procpool, caching) imports nothing of the
   project, and the 2D hydro package imports nothing of the project above it;
 * no module of the library imports the CLI.
 
@@ -19,7 +19,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = {"swath_fe": ROOT / "swath_fe", "swath_fe_plugins": ROOT / "plugins" / "swath_fe_plugins"}
-GROUND_FLOOR = ("swath_fe.conventions", "swath_fe.validators", "swath_fe.files", "swath_fe.procpool")
+GROUND_FLOOR = ("swath_fe.conventions", "swath_fe.validators", "swath_fe.files", "swath_fe.procpool",
+                "swath_fe.caching")
 ALLOWED_PRIVATE = {"__version__", "__future__"}
 
 

@@ -115,3 +115,18 @@ def test_sea_state_model_is_cached_per_analysis_and_spectrum(alone):
     b = dataclasses.replace(a)
     assert b.sea_state_model(SEAS[0]) is not first
     assert np.array_equal(b.sea_state_model(SEAS[0])[1].per_length, first[1].per_length)
+
+
+def test_bounded_cache_drops_the_least_recently_used():
+    from swath_fe.caching import BoundedCache
+
+    c = BoundedCache(2)
+    c.put("a", 1)
+    c.put("b", 2)
+    assert c.get("a") == 1  # "a" is now the most recently used
+    c.put("c", 3)  # drops "b"
+    assert len(c) == 2 and c.get("b") is None and c.get("a") == 1 and c.get("c") == 3
+    c.clear()
+    assert len(c) == 0 and c.get("a") is None
+    with pytest.raises(ValueError, match="size"):
+        BoundedCache(0)
