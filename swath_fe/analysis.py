@@ -41,7 +41,7 @@ and the model; the design waves, the load cases and the pressure mapping
 (:mod:`swath_fe.loadcases`) read it, and :meth:`Analysis.cut_sections` solves
 the mapping's extra sections.
 
-Imports: numpy, :mod:`swath_fe.procpool` and the stage modules below it (geometry, hydro, cut_loads,
+Imports: numpy, :mod:`swath_fe.procpool`, :mod:`swath_fe.caching` and the stage modules below it (geometry, hydro, cut_loads,
 mass, motions, model2d, roll_damping, curphey_lee_scales); never loadcases,
 config, pipeline or cli.
 """
@@ -58,6 +58,7 @@ import numpy as np
 from .geometry import KIND_DRY, Hull, station_sections
 from .hydro.resonance import Resonance, find_resonances
 from .hydro.strips import StripSolution, default_workers, section_key, solve_stations
+from .caching import BoundedCache
 from .procpool import process_pool
 from .conventions import COMPONENTS, frequency_of_wavelength, wavelength
 from .cut_loads import Cut, CutLoads, cut_loads
@@ -147,7 +148,7 @@ class AnalysisSettings:
 MODELS = ("strip", "2d")
 #: Requested frequencies within this relative distance of grid points are taken from the grid.
 ON_GRID_RTOL = 1e-12
-#: Answers :meth:`Analysis.at` keeps (the oldest is dropped first).
+#: Answers :meth:`Analysis.at` (and sea-state models) kept (the least recently used is dropped first).
 AT_CACHE_SIZE = 16
 
 
@@ -276,11 +277,13 @@ class Analysis:
     midship: int = -1
     # answers of at(), keyed on (model, the frequencies' bytes); not an init
     # field, so dataclasses.replace() starts an empty one
-    _at_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    _at_cache: BoundedCache = field(default_factory=lambda: BoundedCache(AT_CACHE_SIZE), init=False, repr=False,
+                                    compare=False)
     # answers of sea_state_model(), keyed on (model, the spectrum's values on
     # the grid): the summary, the design wave and the report's figure ask for
     # the same sea states
-    _sea_state_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    _sea_state_cache: BoundedCache = field(default_factory=lambda: BoundedCache(AT_CACHE_SIZE), init=False,
+                                           repr=False, compare=False)
     # the undamped strip terms every sea state's linearisation starts from
     # (roll_damping.strip_terms of strips_undamped), built on the first one
     _sea_state_terms: dict = field(default_factory=dict, init=False, repr=False, compare=False)
@@ -337,10 +340,7 @@ class Analysis:
                 mot, loads, _, _ = model_2d(self.stations, undamped, ship, hydro, mid, st)
                 damped, _, _ = damp_strip(undamped, ship, st.roll_damping, volume_zb=hydro.volume * hydro.vcb)
             out = FrequencyResponse(w.copy(), model, damped, mot, loads, False)
-        while self._at_cache and len(self._at_cache) >= AT_CACHE_SIZE:
-            self._at_cache.pop(next(iter(self._at_cache)))
-        self._at_cache[key] = out
-        return out
+        return self._at_cache.put(key, out)
 
     def cut_sections(self, xs, omega):
         """Sections of the hull cut at positions ``xs`` other than the
@@ -420,10 +420,7 @@ class Analysis:
         key = (model, S.shape, S.tobytes())
         hit = self._sea_state_cache.get(key)
         if hit is None:
-            hit = self._sea_state_model(S, model)
-            while self._sea_state_cache and len(self._sea_state_cache) >= AT_CACHE_SIZE:
-                self._sea_state_cache.pop(next(iter(self._sea_state_cache)))
-            self._sea_state_cache[key] = hit
+            hit = self._sea_state_cache.put(key, self._sea_state_model(S, model))
         return hit
 
     def _sea_state_model(self, S, model):

@@ -1,16 +1,30 @@
-"""A bounded least-recently-used cache, shared by the stages that keep
-frequency-free terms between calls (:mod:`swath_fe.cut_loads`,
-:mod:`swath_fe.roll_damping`).
+"""A bounded least-recently-used cache and the digest its keys are made of,
+shared by the stages that keep work between calls (:mod:`swath_fe.cut_loads`,
+:mod:`swath_fe.roll_damping`, :class:`swath_fe.analysis.Analysis`).
 
-The keys are the callers' own (digests of every input the value is built
-from); this module only bounds the memory.
+The callers choose what goes into a key (every input the value is built
+from); this module digests arrays and bounds the memory.
 
-Ground floor: imports nothing of the project.
+Ground floor: imports numpy and nothing of the project.
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections import OrderedDict
+
+import numpy as np
+
+
+def array_digest(values) -> bytes:
+    """A 20-byte digest of a sequence of arrays and scalars: their dtypes,
+    shapes and bytes (so 1.0 and 1 differ, and so do shapes of equal bytes)."""
+    h = hashlib.blake2b(digest_size=20)
+    for v in values:
+        a = np.ascontiguousarray(v)
+        h.update(f"{a.dtype.str}{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.digest()
 
 
 class BoundedCache:

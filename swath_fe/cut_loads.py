@@ -45,13 +45,12 @@ never the analysis, load cases or CLI above it.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import logging
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .caching import BoundedCache
+from .caching import BoundedCache, array_digest
 from .conventions import COMPONENTS, SOURCES, STANDARD_CUTS
 from .motions import Motions, hydrostatic_elements, mode_shapes_2d
 
@@ -348,29 +347,18 @@ SECTION_CUT_CACHE_SIZE = 1024
 _SECTION_CUTS = BoundedCache(SECTION_CUT_CACHE_SIZE)
 
 
-def _digest(values) -> bytes:
-    """A 20-byte digest of a sequence of arrays and scalars: their dtypes,
-    shapes and bytes (so 1.0 and 1 differ, and so do shapes of equal bytes)."""
-    h = hashlib.blake2b(digest_size=20)
-    for v in values:
-        a = np.ascontiguousarray(v)
-        h.update(f"{a.dtype.str}{a.shape}|".encode())
-        h.update(a.tobytes())
-    return h.digest()
-
-
 def _geometry_key(sol) -> tuple:
     """What the cut weights take from a single-level solution: the panels (end
     points, collocation points, normals, lengths, bodies, sides) and the
     contour segments."""
     pan = sol.panels
-    return len(sol.segments), _digest([pan.start, pan.end, pan.midpoints, pan.normals, pan.lengths, pan.body,
+    return len(sol.segments), array_digest([pan.start, pan.end, pan.midpoints, pan.normals, pan.lengths, pan.body,
                                        pan.positive_side, *sol.segments])
 
 
 def _mass_key(sm) -> tuple:
     """Every field of a section mass (a dataclass of numbers), and its type."""
-    return type(sm).__qualname__, _digest([np.asarray(getattr(sm, f.name), dtype=float) for f in dataclasses.fields(sm)])
+    return type(sm).__qualname__, array_digest([np.asarray(getattr(sm, f.name), dtype=float) for f in dataclasses.fields(sm)])
 
 
 def _station_cuts_key(sol, sm, cuts, rho, g, gravity, mass_key=None) -> tuple:

@@ -62,13 +62,12 @@ May import numpy, the ground floor (:mod:`swath_fe.caching`), :mod:`swath_fe.hyd
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .caching import BoundedCache
+from .caching import BoundedCache, array_digest
 
 DEFAULT_LINEAR_FRACTION = 0.0
 DEFAULT_DRAG_COEFFICIENT = 1.0
@@ -144,12 +143,7 @@ _PANEL_TERMS = BoundedCache(PANEL_TERMS_CACHE_SIZE)
 def _panels_key(panels) -> bytes:
     """Digest of what :func:`_panel_terms` reads: collocation points, normals,
     lengths, body indices and sides of the panels (dtypes and shapes included)."""
-    h = hashlib.blake2b(digest_size=20)
-    for v in (panels.midpoints, panels.normals, panels.lengths, panels.body, panels.positive_side):
-        a = np.ascontiguousarray(v)
-        h.update(f"{a.dtype.str}{a.shape}|".encode())
-        h.update(a.tobytes())
-    return h.digest()
+    return array_digest((panels.midpoints, panels.normals, panels.lengths, panels.body, panels.positive_side))
 
 
 def _panel_terms(panels) -> dict:
