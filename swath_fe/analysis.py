@@ -473,6 +473,11 @@ class Analysis:
             mask |= band_mask(w, self.gap_bands)
         return mask
 
+    def poles(self, model: str = "strip", mode: str | None = None) -> list:
+        """The :attr:`motion_resonances` of one model (and one mode), in their order."""
+        check_model(model)
+        return [r for r in self.motion_resonances if r.model == model and (mode is None or r.mode == mode)]
+
     @property
     def wavelength(self) -> np.ndarray:
         """(n_omega,) float, m."""

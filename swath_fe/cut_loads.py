@@ -52,7 +52,7 @@ import numpy as np
 
 from .caching import BoundedCache, array_digest
 from .conventions import COMPONENTS, SOURCES, STANDARD_CUTS
-from .motions import Motions, hydrostatic_elements, mode_shapes_2d
+from .motions import MODES_2D, Motions, hydrostatic_elements, mode_shapes_2d
 
 LOG = logging.getLogger(__name__)
 
@@ -438,7 +438,8 @@ def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None
     cuts = tuple(cuts) if cuts is not None else Cut.standard()
     if len(solutions) != len(masses):
         raise ValueError(f"cut_loads: {len(solutions)} sections but {len(masses)} section masses")
-    two_d = motions.model == "2d"
+    # motions of one section (sway, heave, roll): the section times an equivalent length
+    two_d = tuple(motions.modes) == MODES_2D
     if two_d:
         xs = np.zeros(1)
         dxs = np.array([motions.length if length is None else float(length)])

@@ -182,7 +182,7 @@ class Motions:
 
     def local_2d(self, x: float = 0.0) -> np.ndarray:
         """(n_omega, 3) complex: the section motions (sway, heave, roll) at x."""
-        if self.model == "2d":
+        if self.modes == MODES_2D:  # the section's own motions: the same at every x
             return self.rao
         return self.rao @ transfer_matrix(x).T
 

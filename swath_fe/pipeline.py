@@ -41,6 +41,7 @@ from swath_fe import files as _files
 from swath_fe.files import schema_path, sha256_file
 from swath_fe.conventions import COMPONENTS
 from swath_fe.conventions import STANDARD_CUTS as LOCATIONS
+from swath_fe.response_models import response_model
 
 LOG = logging.getLogger(__name__)
 
@@ -460,7 +461,7 @@ def broad_maximum(omega, mag, k: int, *, rel: float = 0.01, drop: float = 0.5) -
 
 
 def _motion_resonance_entry(analysis, r) -> dict:
-    m = analysis.motions if r.model == "strip" else analysis.motions_2d
+    m = response_model(analysis, r.model).motions
     near = np.abs(m.omega - r.omega) <= 2 * abs(r.half_width)
     peak = float(np.max(np.abs(m[r.mode])[near])) if near.any() else None
     return {"mode": r.mode, "model": r.model, "omega": float(r.omega),
@@ -601,7 +602,7 @@ def heave_pitch_damping_summary(analysis) -> dict:
     for mode in ("heave", "pitch"):
         mag = np.abs(np.asarray(analysis.motions[mode]))
         k = int(np.argmax(mag))
-        poles = [r for r in analysis.motion_resonances if r.model == "strip" and r.mode == mode]
+        poles = analysis.poles("strip", mode)
         out[mode] = {"peak": float(mag[k]), "omega_peak": float(analysis.omega[k]),
                      "lambda_over_bm_peak": float(analysis.lambda_over_bm[k]),
                      "q_factor": _finite_or_none(poles[0].q_factor) if poles else None,

@@ -67,7 +67,7 @@ def vertical_damping_sentence(analysis) -> str:
     for mode, unit in (("heave", "m/m"), ("pitch", "rad/m")):
         mag = np.abs(analysis.motions[mode])
         k = int(np.argmax(mag))
-        poles = [r for r in analysis.motion_resonances if r.model == "strip" and r.mode == mode]
+        poles = analysis.poles("strip", mode)
         q = f", pole Q = {poles[0].q_factor:.3g} at {poles[0].omega:.3g} rad/s" if poles else ", no pole on the grid"
         parts.append(f"{mode} RAO peak {mag[k]:.3g} {unit} at {analysis.omega[k]:.3g} rad/s{q}")
     return (f"Viscous heave and pitch damping: vertical cross-flow drag C_D = {cfg.heave_pitch_drag_coefficient:g} "

@@ -24,11 +24,10 @@ its cut-load transfer functions on its own frequencies, and its answer at any
 other frequency (:meth:`~swath_fe.hydro3d.analysis3d.Analysis3D.at`, one more
 3D solution).
 
-Imports: numpy and, inside :func:`design_wave`, :mod:`swath_fe.statistics`; no
-sibling module (the transfer functions off the grid come from the analyses
-themselves, :meth:`swath_fe.analysis.Analysis.at` and
-:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`, duck-typed: this module
-imports neither).
+Imports: numpy, :mod:`swath_fe.response_models` (every model's transfer
+functions through one interface: this module never asks which backend made
+them) and, inside :func:`design_wave`, :mod:`swath_fe.statistics`; no sibling
+module.
 """
 
 from __future__ import annotations
@@ -44,6 +43,7 @@ import numpy as np
 
 # the module, not its functions: ``wavelength`` is also a parameter name here
 from .. import conventions
+from ..response_models import MODEL_NAMES, response_model
 
 LOG = logging.getLogger(__name__)
 
@@ -219,7 +219,7 @@ def phase_set(omega=None, wavelength=None, *, amplitude: float = 1.0, step_deg: 
 # Design waves
 # --------------------------------------------------------------------------------------
 #: The models of the load cases: the strip analysis' two and a 3D backend's.
-LOAD_CASE_MODELS = ("strip", "2d", "3d")
+LOAD_CASE_MODELS = MODEL_NAMES
 
 
 def check_load_case_model(model: str, analysis_3d=None) -> str:
@@ -228,35 +228,25 @@ def check_load_case_model(model: str, analysis_3d=None) -> str:
     if model not in LOAD_CASE_MODELS:
         raise ValueError(f"model must be one of {LOAD_CASE_MODELS}, got {model!r}")
     if model == "3d" and analysis_3d is None:
-        raise ValueError("model '3d' needs the 3D backend's analysis (analysis_3d=Analysis3D, e.g. from "
-                         "swath_fe.hydro3d.compare.run_compare or [hydro] backend = \"capytaine\")")
+        response_model(None, model)  # raises, saying how to get a 3D analysis
     return model
-
-
-def _loads_of(analysis, model: str, analysis_3d=None):
-    check_load_case_model(model, analysis_3d)
-    if model == "strip":
-        return analysis.loads
-    if model == "2d":
-        return analysis.loads_2d
-    return analysis_3d.loads
 
 
 def response_at(analysis, omega, *, cut: str = "crossdeck_midpoint", component: str = "M",
                 model: str = "strip", analysis_3d=None) -> np.ndarray:
     """(n,) complex: a cut load's transfer function at any frequencies, exactly.
 
-    The analysis' answer at ``omega`` (:meth:`swath_fe.analysis.Analysis.at`,
+    The model's answer at ``omega`` (:meth:`swath_fe.response_models.ResponseModel.at`,
     cached): off the grid the stations are solved at ``omega`` with the
-    analysis' settings and mass model, no interpolation in frequency.  With
-    ``model='3d'`` the 3D analysis' answer
-    (:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`: off its grid, one 3D
-    solution per frequency).
+    analysis' settings and mass model, no interpolation in frequency (with
+    ``model='3d'``: one 3D solution per frequency off the 3D grid).
+
+    Parameters
+    ----------
+    analysis : Analysis or ResponseModel
+    model, analysis_3d : see :func:`swath_fe.response_models.response_model`
     """
-    check_load_case_model(model, analysis_3d)
-    if model == "3d":
-        return analysis_3d.at(omega).loads.total(cut, component)
-    return analysis.at(omega, model=model).loads.total(cut, component)
+    return response_model(analysis, model, analysis_3d).at(omega).loads.total(cut, component)
 
 
 def _peak(omega: np.ndarray, mag: np.ndarray, allowed: np.ndarray) -> tuple[float, int, bool]:
@@ -335,28 +325,18 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
     """
     if level is not None and sea_state is not None:
         raise ValueError("give either level or sea_state, not both")
-    loads = _loads_of(analysis, model, analysis_3d)
+    rm = response_model(analysis, model, analysis_3d)
+    model = rm.name
+    loads = rm.loads
     omega = np.asarray(loads.omega, dtype=float)
     H = loads.total(cut, component)  # raises on an unknown cut
     mag = np.abs(H)
-    allowed = np.ones(omega.size, dtype=bool)
-    excluded = []
-    if not include_resonances and model != "3d":
-        for r in analysis.resonances or ():
-            hw = abs(float(r.half_width))
-            near = np.abs(omega - float(r.omega)) <= resonance_half_widths * hw
-            if near.any():
-                excluded.append({"omega": float(r.omega), "half_width": hw, "q_factor": float(r.q_factor),
-                                 "n_points": int(near.sum())})
-            allowed &= ~near
-        if model == "strip" and hasattr(analysis, "gap_spike_mask"):
-            # the bands of every station's gap resonances (a station's pole
-            # in the strip sum), not only the representative section's
-            allowed &= ~analysis.gap_spike_mask(omega, "strip")
+    if include_resonances:
+        allowed, excluded = np.ones(omega.size, dtype=bool), []
+    else:
+        allowed, excluded = rm.peak_search_mask(omega, resonance_half_widths)
     w_d, i_grid, refined = _peak(omega, mag, allowed)
-    X = complex(response_at(analysis, [w_d], cut=cut, component=component, model=model,
-                            analysis_3d=analysis_3d)[0]) if refined \
-        else complex(H[i_grid])
+    X = complex(rm.at([w_d]).loads.total(cut, component)[0]) if refined else complex(H[i_grid])
     if refined and abs(X) < mag[i_grid]:
         # The peak is not parabolic at this grid spacing: keep the (exact) grid maximum.
         LOG.info("design wave: parabolic refinement %.6g rad/s is below the grid maximum; using the grid point", w_d)
@@ -365,17 +345,12 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
         raise ValueError(f"the response {cut}/{component} is zero at its peak frequency {w_d:.6g} rad/s")
     stats = None
     outside = None
-    if sea_state is not None and model == "3d":
-        from swath_fe.statistics import response_statistics
-
-        outside = float(sea_state.spectrum.energy_fraction_outside(omega[0], omega[-1]))
-        s = response_statistics(omega, H, sea_state.spectrum, duration=sea_state.duration)
-    elif sea_state is not None:
+    if sea_state is not None:
         from swath_fe.statistics import load_statistics
 
-        st = load_statistics(analysis, [sea_state], cuts=(cut,), components=(component,), model=model)
-        s = st[sea_state.label][cut][component]
-    if sea_state is not None:
+        if rm.grid_is_window:
+            outside = float(sea_state.spectrum.energy_fraction_outside(omega[0], omega[-1]))
+        s = load_statistics(rm, [sea_state], cuts=(cut,), components=(component,))[sea_state.label][cut][component]
         if s.mpm is None or not math.isfinite(s.mpm):
             raise ValueError(f"no most probable maximum of {cut}/{component} in {sea_state.label}")
         level_v = float(s.mpm)
@@ -429,9 +404,7 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
             "excluded_resonances": excluded,
         },
     }
-    if model == "3d":
-        d["backend"] = str(analysis_3d.hydro.backend)
-        d["roll_damping"] = roll_damping_note(analysis_3d)
+    d.update(rm.provenance())
     return WaveCase(name, w_d, A, theta, d)
 
 
@@ -497,18 +470,6 @@ def long_term_design_wave(analysis, long_term, *, cut: str = "crossdeck_midpoint
     return WaveCase(case.name, case.omega, case.amplitude, case.phase_deg, d)
 
 
-def roll_damping_note(analysis_3d) -> dict:
-    """How a 3D analysis' roll is damped, for a case definition: the
-    viscous model's linearisation (``Analysis3D.roll_linearisation``) or
-    potential flow only."""
-    lin = getattr(analysis_3d, "roll_linearisation", None)
-    if lin is None:
-        return {"viscous": False, "note": "potential flow only: the 3D roll resonance is undamped"}
-    return {"viscous": True, "b1": float(lin.b1), "b2": float(lin.b2),
-            "rule": "cross-flow drag on the 3D panels, linearised per frequency on the 3D roll amplitude at the "
-                    "reference wave amplitude (swath_fe.hydro3d.analysis3d.damp_roll_3d)"}
-
-
 def as_case_list(cases) -> list[WaveCase]:
     """Accept one WaveCase or an iterable of them."""
     if isinstance(cases, WaveCase):
@@ -524,5 +485,5 @@ def as_case_list(cases) -> list[WaveCase]:
 
 
 __all__ = ["WaveCase", "regular_cases", "phase_set", "design_wave", "response_at", "PHASE_DEFINITION",
-           "RESONANCE_EXCLUSION_HALF_WIDTHS", "LOAD_CASE_MODELS", "check_load_case_model", "roll_damping_note",
+           "RESONANCE_EXCLUSION_HALF_WIDTHS", "LOAD_CASE_MODELS", "check_load_case_model",
            "long_term_design_wave", "SteepWaveWarning", "STEEPNESS_LIMIT"]

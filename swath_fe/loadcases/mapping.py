@@ -82,7 +82,8 @@ import numpy as np
 from swath_fe.analysis import check_model
 from swath_fe.hydro3d.fe_pressure import MAPPING_RULE_3D, panel_of_points, pressure_at
 
-from .cases import WaveCase, as_case_list, check_load_case_model, roll_damping_note
+from ..response_models import roll_damping_note
+from .cases import WaveCase, as_case_list, check_load_case_model
 from .container import LoadCase, LoadCaseSet, TargetMesh
 
 LOG = logging.getLogger(__name__)

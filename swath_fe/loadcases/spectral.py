@@ -40,6 +40,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from .. import conventions
+from ..response_models import response_model
 from .cases import WaveCase, check_load_case_model
 from .container import (
     AVAILABLE_HEADINGS,
@@ -52,7 +53,7 @@ from .container import (
     TargetMesh,
     spectral_case_name,
 )
-from .mapping import build_load_cases, distribute_points, frequency_data, hydro_mass_points, mesh_nodal_masses
+from .mapping import build_load_cases, distribute_points, frequency_data, mesh_nodal_masses
 
 LOG = logging.getLogger(__name__)
 
@@ -105,7 +106,7 @@ def spectral_frequencies(analysis, *, omegas=None, n_frequencies: int = DEFAULT_
     if n is None or n < 1:
         raise ValueError(f"n_frequencies must be an integer >= 1, got {n_frequencies!r}")
     if omega_range is None:
-        grid = np.asarray(analysis_3d.omega if model == "3d" else analysis.omega, dtype=float)
+        grid = response_model(analysis, model, analysis_3d).omega
         lo, hi = float(grid.min()), float(grid.max())
     else:
         try:
@@ -134,7 +135,7 @@ def _node_masses(analysis, target: TargetMesh, masses: Any, model: str, analysis
     """(n_nodes,) kg: the nodal masses build_load_cases balances with, computed the same way
     (the same public functions on the same points, so the same numbers)."""
     if isinstance(masses, str) and masses == "hydro":
-        mp, mm = hydro_mass_points(analysis if model != "3d" else analysis_3d)
+        mp, mm = response_model(analysis, model, analysis_3d).mass_points()
         W, _ = distribute_points(mp, target.points)
         return W.T @ mm
     if isinstance(masses, str):

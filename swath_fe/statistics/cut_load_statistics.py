@@ -16,10 +16,9 @@ Holds :func:`load_statistics` (every cut and component in every sea state) and
 :func:`load_amplitude_vs_hs` (one load's significant amplitude against Hs in
 Pierson-Moskowitz seas, the report's Figs. 20-22).
 
-May import: numpy, :mod:`swath_fe.conventions` and the two other modules of
-this package.  The analysis is taken as an argument (its ``loads``,
-``loads_2d``, ``resonances`` and ``sea_state_model``), never imported: the
-package sits below the pipeline.
+May import: numpy, :mod:`swath_fe.conventions`, :mod:`swath_fe.response_models`
+(every model through one interface: its grid, ``sea_state_model`` and the
+poles to integrate in closed form) and the two other modules of this package.
 """
 
 from __future__ import annotations
@@ -27,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from swath_fe.conventions import COMPONENTS, STANDARD_CUTS
+from swath_fe.response_models import response_model
 
 from .response import fit_pole_terms, response_statistics
 from .seastates import PiersonMoskowitz
@@ -40,10 +40,11 @@ def load_statistics(analysis, sea_states, *, cuts=STANDARD_CUTS, components=COMP
 
     Parameters
     ----------
-    analysis : Analysis
+    analysis : Analysis or ResponseModel
     sea_states : sequence of SeaState (:class:`swath_fe.statistics.seastates.SeaState`)
     cuts, components : names
-    model : 'strip' (default) or '2d'
+    model : 'strip' (default) or '2d' (:func:`swath_fe.response_models.response_model`;
+        a ResponseModel given as ``analysis`` is used as it is)
 
     Returns
     -------
@@ -52,18 +53,19 @@ def load_statistics(analysis, sea_states, *, cuts=STANDARD_CUTS, components=COMP
         ResponseStatistics has m0, significant_amplitude (2 sqrt(m0)), tz,
         mpm (most probable maximum over the sea state's duration), ...
     """
-    omega = (analysis.loads if model == "strip" else analysis.loads_2d).omega
+    rm = response_model(analysis, model)
+    omega = rm.omega
     out = {}
     for ss in sea_states:
         spec = ss.spectrum
         # the quadratic roll damping linearised for this sea state
-        _, loads, _ = analysis.sea_state_model(spec, model)
+        loads = rm.sea_state_loads(spec)
         per = {}
         for cut in cuts:
             per[cut] = {}
             for comp in components:
                 H = loads.total(cut, comp)
-                poles = fit_pole_terms(omega, H, analysis.resonances)
+                poles = fit_pole_terms(omega, H, rm.pole_resonances)
                 per[cut][comp] = response_statistics(omega, H, spec, resonances=poles, duration=ss.duration)
         out[ss.label] = per
     return out
@@ -73,11 +75,12 @@ def load_amplitude_vs_hs(analysis, hs_values, *, cut="crossdeck_midpoint", compo
     """(n_hs,) float: significant amplitudes 2 sqrt(m0) of one load in
     Pierson-Moskowitz seas of the given significant wave heights (the
     report's Figs. 20-22)."""
+    rm = response_model(analysis, model)
     out = []
     for hs in np.atleast_1d(hs_values):
         spec = PiersonMoskowitz(float(hs))
-        _, loads, _ = analysis.sea_state_model(spec, model)  # roll damping linearised for this sea
+        loads = rm.sea_state_loads(spec)  # roll damping linearised for this sea
         H = loads.total(cut, component)
-        poles = fit_pole_terms(loads.omega, H, analysis.resonances)
+        poles = fit_pole_terms(loads.omega, H, rm.pole_resonances)
         out.append(response_statistics(loads.omega, H, spec, resonances=poles).significant_amplitude)
     return np.array(out)
