@@ -465,7 +465,7 @@ def test_grid_projection_equals_the_search_over_every_panel(small_analysis):
     from swath_fe.loadcases import mapping
 
     fd = mapping.frequency_data(small_analysis, None)
-    geom = next(iter(mapping._geometries(fd).values()))
+    geom = next(iter(mapping.section_geometries(fd).values()))
     rng = np.random.default_rng(7)
     for side in geom.sides.values():
         K = side.a.shape[0]

@@ -110,7 +110,7 @@ MAPPING_RULE = (
 # Frequency data: section pressures and motions at the requested frequencies
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class _Sol:
+class SectionPressure:
     """The parts of a SectionSolution the mapping needs, at the requested frequencies."""
 
     pressure: np.ndarray  # (n_omega, 5, n_panels)
@@ -126,7 +126,7 @@ class FrequencyData:
     omega : (n,) float, rad/s
     model : 'strip', '2d' or '3d'
     x : (n_st,) float, station positions, m (empty for '3d')
-    solutions : tuple of _Sol (identical sections share one object; empty for '3d')
+    solutions : tuple of SectionPressure (identical sections share one object; empty for '3d')
     rao : (n, 5) complex: (xi2, xi3, xi4, xi5, xi6); pitch and yaw are 0 in 2D
     loads : CutLoads or None
     resolved : bool (the stations, or the 3D frequencies, were re-solved)
@@ -151,10 +151,10 @@ class FrequencyData:
 
 def _shared_sols(solutions) -> tuple:
     """The mapping's view of section solutions; identical sections stay one object."""
-    cache: dict[int, _Sol] = {}
+    cache: dict[int, SectionPressure] = {}
     for s in solutions:
         if id(s) not in cache:
-            cache[id(s)] = _Sol(np.asarray(s.pressure), s.panels)
+            cache[id(s)] = SectionPressure(np.asarray(s.pressure), s.panels)
     return tuple(cache[id(s)] for s in solutions)
 
 
@@ -445,7 +445,10 @@ class _SectionGeometry:
         return i0, i1, w0, w1, dist, out
 
 
-def _geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
+def section_geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
+    """The contour geometry of each distinct section solution of ``fd``, by ``id``
+    of the solution (identical sections share one geometry); its ``project((n, 2)
+    yz, (n, 2) normals or None)`` gives the interpolation of points on the contour."""
     out = {}
     for s in fd.solutions:
         if id(s) not in out:
@@ -453,7 +456,7 @@ def _geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
     return out
 
 
-def _station_weights(xs: np.ndarray, x: np.ndarray):
+def station_weights(xs: np.ndarray, x: np.ndarray):
     """Two (station index, weight) pairs per point; the nearest station beyond the ends."""
     order = np.argsort(xs)
     xs_s = xs[order]
@@ -466,7 +469,9 @@ def _station_weights(xs: np.ndarray, x: np.ndarray):
     return order[i], order[i + 1], 1.0 - t, t
 
 
-def _as_points(points, what="points") -> np.ndarray:
+def as_points(points, what="points") -> np.ndarray:
+    """``points`` as an (n, 3) float array; ValueError naming ``what`` if its shape is
+    not (n, 3) or a coordinate is not finite."""
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"{what} must have shape (n, 3), got {p.shape}")
@@ -482,7 +487,7 @@ def _as_points(points, what="points") -> np.ndarray:
 PRESSURE_PARTS = ("incident", "diffraction", "sway", "heave", "roll", "hydrostatic")
 
 
-def _slot_projections(fd: FrequencyData, geoms, x, y, z, nyz):
+def slot_projections(fd: FrequencyData, geoms, x, y, z, nyz):
     """Project points onto their two bracketing stations' contours.
 
     Returns two slots (the station below and above in x), each with the station
@@ -490,7 +495,7 @@ def _slot_projections(fd: FrequencyData, geoms, x, y, z, nyz):
     contour (n,), and per distinct section solution the interpolation
     ``{solution id: (points, i0, i1, w0, w1)}``.
     """
-    sa, sb, wa, wb = _station_weights(fd.x, x)
+    sa, sb, wa, wb = station_weights(fd.x, x)
     uid = np.array([id(s) for s in fd.solutions])
     slots = []
     for s_idx, ww in ((sa, wa), (sb, wb)):
@@ -509,7 +514,7 @@ def _slot_projections(fd: FrequencyData, geoms, x, y, z, nyz):
     return slots
 
 
-def _slot_weights(slots):
+def slot_weights(slots):
     """Station weights actually used, with the relative and absolute distance of the
     contours used.  Linear in x between the bracketing stations; but where one of the
     two contours lies farther than DISTANCE_WARN_FRACTION of its section from the point
@@ -565,15 +570,15 @@ def _fill_far_intervals(xs: np.ndarray, xf: np.ndarray, lo: float, hi: float) ->
 
 def far_points(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None) -> np.ndarray:
     """(n,) bool: wet points farther than DISTANCE_WARN_FRACTION of the section size from
-    the contours the mapping would use for them (see :func:`_slot_weights`)."""
+    the contours the mapping would use for them (see :func:`slot_weights`)."""
     out = np.zeros(points.shape[0], dtype=bool)
     wet = np.flatnonzero(points[:, 2] <= 0.0)
     if wet.size == 0:
         return out
-    geoms = _geometries(fd)
+    geoms = section_geometries(fd)
     x, y, z = points[wet].T
     nyz = None if normals is None else normals[wet][:, 1:3]
-    _, rel, _ = _slot_weights(_slot_projections(fd, geoms, x, y, z, nyz))
+    _, rel, _ = slot_weights(slot_projections(fd, geoms, x, y, z, nyz))
     out[wet] = rel > DISTANCE_WARN_FRACTION
     return out
 
@@ -594,7 +599,7 @@ def with_mapping_sections(analysis, fd: FrequencyData, points: np.ndarray, norma
     the strip model's).
 
     ``far`` : (n,) bool, optional: the far points when the caller has them already
-    (from ``_pressure(..., return_far=True)``), which saves projecting every point again.
+    (from ``pressure_at_points(..., return_far=True)``), which saves projecting every point again.
 
     Returns
     -------
@@ -622,7 +627,7 @@ def with_mapping_sections(analysis, fd: FrequencyData, points: np.ndarray, norma
         return fd, info
     LOG.info("pressure mapping: %d target points lie far from the station contours; solving %d extra sections "
              "at x = %s m", int(far.sum()), xs.size, np.round(xs, 3).tolist())
-    extra = tuple(_Sol(np.asarray(s.pressure), s.panels) for s in strips.solutions)
+    extra = tuple(SectionPressure(np.asarray(s.pressure), s.panels) for s in strips.solutions)
     x_all = np.concatenate([fd.x, xs])
     sols = fd.solutions + extra
     order = np.argsort(x_all, kind="stable")
@@ -634,7 +639,7 @@ def with_mapping_sections(analysis, fd: FrequencyData, points: np.ndarray, norma
 
 def _pressure_3d(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool,
                  max_distance: float | None, return_far: bool):
-    """The 3D model's :func:`_pressure`: the panel solution ``fd.hydro3d`` at the
+    """The 3D model's :func:`pressure_at_points`: the panel solution ``fd.hydro3d`` at the
     points (:func:`swath_fe.hydro3d.fe_pressure.pressure_at`).  Far points are
     wet points farther than three panel sizes from the centre of their panel;
     ``max_distance`` is checked on that centre distance (an upper bound of the
@@ -654,10 +659,16 @@ def _pressure_3d(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | No
     return (out, far) if return_far else out
 
 
-def _pressure(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool = False,
+def pressure_at_points(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool = False,
               max_distance: float | None = None, return_far: bool = False):
-    # return_far: also return the (n,) bool mask of the far points (see far_points), and do
-    # not warn about them: the caller adds mapping sections there first.
+    """The pressure of :func:`pressure_transfer` from frequency data ``fd`` at checked
+    (n, 3) points (m) with optional (n, 3) normals: (n_omega, n) complex, Pa per m of
+    wave amplitude, or ``(total, parts)`` with ``components``.
+
+    ``return_far``: also return the (n,) bool mask of the far points (see
+    :func:`far_points`), and do not warn about them: the caller adds mapping sections
+    there first.
+    """
     if fd.hydro3d is not None:
         return _pressure_3d(fd, points, normals, components=components, max_distance=max_distance,
                             return_far=return_far)
@@ -673,7 +684,7 @@ def _pressure(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None,
     if wet.size == 0:
         out = (total, parts) if components else total
         return (out, far_mask) if return_far else out
-    geoms = _geometries(fd)
+    geoms = section_geometries(fd)
     sol_of = {id(s): s for s in fd.solutions}
     chunk = max(256, int(_CHUNK // max(1, 8 * nw)))
     worst = (0.0, 0.0, -1)  # (relative distance, distance, point)
@@ -684,8 +695,8 @@ def _pressure(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None,
         x, y, z = points[sel].T
         yz = np.column_stack([y, z])
         nyz = None if normals is None else normals[sel][:, 1:3]
-        slots = _slot_projections(fd, geoms, x, y, z, nyz)
-        w_use, rel_used, dist_used = _slot_weights(slots)
+        slots = slot_projections(fd, geoms, x, y, z, nyz)
+        w_use, rel_used, dist_used = slot_weights(slots)
         bad = rel_used > DISTANCE_WARN_FRACTION
         far += int(bad.sum())
         far_mask[sel] = bad
@@ -761,17 +772,17 @@ def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str 
         ``components=True`` a tuple ``(total, parts)``.
     """
     fd = frequency_data(analysis, omega, model=model, analysis_3d=analysis_3d)
-    pts = _as_points(points)
-    nrm = None if normals is None else _as_points(normals, "normals")
+    pts = as_points(points)
+    nrm = None if normals is None else as_points(normals, "normals")
     if nrm is not None and nrm.shape != pts.shape:
         raise ValueError(f"normals has shape {nrm.shape} but points has shape {pts.shape}")
-    return _pressure(fd, pts, nrm, components=components, max_distance=max_distance)
+    return pressure_at_points(fd, pts, nrm, components=components, max_distance=max_distance)
 
 
 # --------------------------------------------------------------------------------------
 # Inertia loads
 # --------------------------------------------------------------------------------------
-def _rigid(fd: FrequencyData, points: np.ndarray):
+def rigid_displacement(fd: FrequencyData, points: np.ndarray):
     """(n_omega, n, 3) complex displacement s and (n_omega, 3) dynamic gravity g_b."""
     xi = fd.rao
     x, y, z = points.T
@@ -781,8 +792,10 @@ def _rigid(fd: FrequencyData, points: np.ndarray):
     return s, gb
 
 
-def _inertia(fd: FrequencyData, points: np.ndarray, masses: np.ndarray) -> np.ndarray:
-    s, gb = _rigid(fd, points)
+def inertia_forces(fd: FrequencyData, points: np.ndarray, masses: np.ndarray) -> np.ndarray:
+    """(n_omega, n, 3) complex, N per m of wave amplitude: ``m (-a + g_b)`` of point
+    masses ``masses`` (n,) kg at ``points`` (n, 3) m (see :func:`inertia_loads`)."""
+    s, gb = rigid_displacement(fd, points)
     w2 = (fd.omega**2)[:, None, None]
     return masses[None, :, None] * (w2 * s + gb[:, None, :])
 
@@ -810,13 +823,13 @@ def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str 
     -------
     (n_omega, n, 3) complex, N per m of wave amplitude
     """
-    pts = _as_points(node_points, "node_points")
+    pts = as_points(node_points, "node_points")
     m = np.asarray(node_masses, dtype=float).reshape(-1)
     if m.size != pts.shape[0]:
         raise ValueError(f"node_masses has length {m.size} but node_points has {pts.shape[0]} rows")
     if not np.all(np.isfinite(m)) or np.any(m < 0):
         raise ValueError("node_masses must be finite and >= 0 kg")
-    return _inertia(frequency_data(analysis, omega, model=model, analysis_3d=analysis_3d), pts, m)
+    return inertia_forces(frequency_data(analysis, omega, model=model, analysis_3d=analysis_3d), pts, m)
 
 
 # --------------------------------------------------------------------------------------
@@ -1032,7 +1045,7 @@ def nodal_pressures(mesh: TargetMesh, face_pressure) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 # Target-mesh geometry: quadrature, wetted faces, orientation
 # --------------------------------------------------------------------------------------
-def _face_quadrature(mesh: TargetMesh):
+def face_quadrature(mesh: TargetMesh):
     """Points (c + v_k)/2 per face (3 for triangles, 4 for quads), equal weights.
 
     Returns points (n_q, 3), owning face (n_q,), weights (n_q,) summing to 1 per face.
@@ -1051,7 +1064,7 @@ def _face_quadrature(mesh: TargetMesh):
 
 #: A face is integrated with a refined rule when its x extent holds at least this many
 #: section positions (stations or extra mapping sections): the face is longer than the
-#: local station spacing, and the few points of :func:`_face_quadrature` would miss the
+#: local station spacing, and the few points of :func:`face_quadrature` would miss the
 #: pressure's variation along it (CAD meshes: sliver triangles along a parallel body,
 #: one face across a tapered end).
 LARGE_FACE_SECTIONS = 2
@@ -1112,7 +1125,7 @@ def _subtriangle_barycentres(n: int) -> np.ndarray:
     return np.array(pts)
 
 
-def _refined_quadrature(mesh: TargetMesh, divisions: np.ndarray):
+def refined_quadrature(mesh: TargetMesh, divisions: np.ndarray):
     """Centroid rule on n x n sub-triangles of the faces with ``divisions > 0`` (a quad
     as its triangles (0, 1, 2) and (0, 2, 3), weighted by their areas).
 
@@ -1152,7 +1165,7 @@ def _refined_quadrature(mesh: TargetMesh, divisions: np.ndarray):
     return np.vstack(P), np.concatenate(F), np.concatenate(W), np.vstack(N), np.vstack(S)
 
 
-def _large_face_moment_forces(mesh: TargetMesh, pq: np.ndarray, pf: np.ndarray, qf: np.ndarray, qw: np.ndarray,
+def large_face_moment_forces(mesh: TargetMesh, pq: np.ndarray, pf: np.ndarray, qf: np.ndarray, qw: np.ndarray,
                               nodes: np.ndarray, shape: np.ndarray) -> np.ndarray:
     """Nodal forces that give a large face the moment of its pressure distribution.
 
@@ -1208,8 +1221,8 @@ def check_orientation(analysis, mesh: TargetMesh, *, wetted: np.ndarray | None =
         wetted = cen[:, 2] < 0
     sel = np.flatnonzero(wetted & (np.hypot(nrm[:, 1], nrm[:, 2]) > 0.5))
     fd = _geometry_only(analysis)
-    geoms = _geometries(fd)
-    sa, _, _, _ = _station_weights(fd.x, cen[sel, 0])
+    geoms = section_geometries(fd)
+    sa, _, _, _ = station_weights(fd.x, cen[sel, 0])
     cosv = np.zeros(sel.size)
     for k_st in np.unique(sa):
         m = sa == k_st
@@ -1230,14 +1243,22 @@ def _geometry_only(analysis) -> FrequencyData:
     cache = {}
     for s in analysis.strips.solutions:
         if id(s) not in cache:
-            cache[id(s)] = _Sol(np.zeros((0, 5, s.panels.n), dtype=complex), s.panels)
+            cache[id(s)] = SectionPressure(np.zeros((0, 5, s.panels.n), dtype=complex), s.panels)
         sols.append(cache[id(s)])
     st = analysis.settings
     return FrequencyData(np.zeros(0), "strip", np.asarray(analysis.strips.x, dtype=float), tuple(sols),
                          np.zeros((0, 5), dtype=complex), None, False, float(st.rho), float(st.g))
 
 
-def _orient(analysis, mesh: TargetMesh, fix_normals: bool, skin: np.ndarray | None = None):
+def orient_target(analysis, mesh: TargetMesh, fix_normals: bool, skin: np.ndarray | None = None):
+    """Check the target's wetted faces (of the ``skin`` mask, if given) against the
+    station contours (:func:`check_orientation`) and act on the result.
+
+    Returns ``(mesh, flipped, info)``: the mesh with every face reversed if all its
+    checked faces point inward and ``fix_normals`` (otherwise ValueError), whether it
+    was, and the check's dict.  A mixed orientation (inward area above
+    INWARD_ERROR_MIN and outward above OUTWARD_FLIP_MAX) raises ValueError.
+    """
     wet_any = _wetted_faces(mesh)
     if skin is not None:
         wet_any &= skin
@@ -1312,7 +1333,7 @@ def wetted_skin(mesh: TargetMesh, wetted: Any = None) -> tuple[np.ndarray, str]:
 
 def _wetted_faces(mesh: TargetMesh) -> np.ndarray:
     """Faces with a part below the calm waterline (some quadrature point at z < 0)."""
-    qp, qf, _ = _face_quadrature(mesh)
+    qp, qf, _ = face_quadrature(mesh)
     wet = np.zeros(mesh.n_faces, dtype=bool)
     np.logical_or.at(wet, qf, qp[:, 2] < 0.0)
     return wet
@@ -1325,7 +1346,7 @@ def _skew(v):
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def _pre_balance(Fp, Mp, Fn, Mn) -> dict:
+def pre_balance(Fp, Mp, Fn, Mn) -> dict:
     """Residual of pressure plus motion inertia, absolute and relative to the pressure resultant."""
     rf, rm = Fp + Fn, Mp + Mn
     pf, pm = float(np.linalg.norm(Fp)), float(np.linalg.norm(Mp))
@@ -1342,10 +1363,10 @@ def _pre_balance(Fp, Mp, Fn, Mn) -> dict:
 PRE_BALANCE_WARN = 0.05
 
 
-def _residual_causes(pre: dict, fp: np.ndarray, arm: np.ndarray, far_faces: np.ndarray, large: np.ndarray,
+def residual_causes(pre: dict, fp: np.ndarray, arm: np.ndarray, far_faces: np.ndarray, large: np.ndarray,
                      large_moment: np.ndarray | None) -> dict:
     """What the pre-balance residual of one case is made of, relative to the pressure
-    resultant (force) and the pressure moment (moment), as in :func:`_pre_balance`.
+    resultant (force) and the pressure moment (moment), as in :func:`pre_balance`.
 
     * ``surge``: the x force of the residual; strip theory has no surge, so nothing in
       the motions balances it (it is expected where the hull tapers);
@@ -1359,7 +1380,7 @@ def _residual_causes(pre: dict, fp: np.ndarray, arm: np.ndarray, far_faces: np.n
 
     Parameters
     ----------
-    pre : dict from :func:`_pre_balance`
+    pre : dict from :func:`pre_balance`
     fp : (n_faces, 3) float, N: face pressure forces
     arm : (n_faces, 3) float, m: face centres minus the reference point
     far_faces, large : (n_faces,) bool
@@ -1398,7 +1419,7 @@ def _warn_far_points(points: np.ndarray, far: np.ndarray, info: dict) -> None:
                 where)
 
 
-def _warn_pre_balance(cases, sections: dict, large_info: dict | None, model: str) -> None:
+def warn_pre_balance(cases, sections: dict, large_info: dict | None, model: str) -> None:
     """One warning for the case with the largest pre-balance residual above PRE_BALANCE_WARN,
     naming its causes and what the user can do.  A residual that is surge and the usual
     strip-theory remainder (far points and large faces absent, the force residual out of
@@ -1559,22 +1580,22 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         raise TypeError(f"target must be a TargetMesh, got {type(target).__name__}")
     ref = np.asarray(reference_point, dtype=float).reshape(3)
     skin, skin_rule = wetted_skin(target, wetted)
-    mesh, flipped, orient_info = _orient(analysis, target, fix_normals, skin=skin)
+    mesh, flipped, orient_info = orient_target(analysis, target, fix_normals, skin=skin)
     omegas = np.unique(np.array([c.omega for c in wave_cases]))
     fd = frequency_data(analysis, omegas, model=model, analysis_3d=analysis_3d)
     rho, g = fd.rho, fd.g
 
     # -- pressures: on the skin's quadrature points below the waterline -------------------
-    qp, qf, qw = _face_quadrature(mesh)
+    qp, qf, qw = face_quadrature(mesh)
     large_info = None
     on_skin = skin[qf]
     qp, qf, qw = qp[on_skin], qf[on_skin], qw[on_skin]
     normals = mesh.face_normals
     # One projection of every point serves both the far-point test and the pressure;
     # only where extra mapping sections are needed (or far points remain) is it redone.
-    pq, far = _pressure(fd, qp, normals[qf], return_far=True)  # (n_w, n_q)
+    pq, far = pressure_at_points(fd, qp, normals[qf], return_far=True)  # (n_w, n_q)
     # faces with points far from the analysis' own station contours: their loads are not
-    # in the strip model's motions (a cause of pre-balance residual, see _residual_causes)
+    # in the strip model's motions (a cause of pre-balance residual, see residual_causes)
     far_faces = np.zeros(mesh.n_faces, dtype=bool)
     far_faces[qf[far]] = True
     large_div = np.zeros(mesh.n_faces, dtype=np.int64)
@@ -1591,7 +1612,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         large_div = large_face_divisions(mesh, fd_mapped.x, faces=skin)
         if large_div.any():
             keep = large_div[qf] == 0
-            rp, rfc, rw, r_nodes, r_shape = _refined_quadrature(mesh, large_div)
+            rp, rfc, rw, r_nodes, r_shape = refined_quadrature(mesh, large_div)
             n_coarse = int(keep.sum())
             qp, qf, qw = np.vstack([qp[keep], rp]), np.concatenate([qf[keep], rfc]), np.concatenate([qw[keep], rw])
             far_r = far_points(fd_mapped, qp, normals[qf])
@@ -1607,7 +1628,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
                                   "rule on n x n sub-triangles, n = 2 per section interval spanned "
                                   f"(at most {LARGE_FACE_MAX_DIVISIONS})"}
         if fd_mapped is not fd or far.any() or large_div.any():
-            pq, far_left = _pressure(fd_mapped, qp, normals[qf], return_far=True)
+            pq, far_left = pressure_at_points(fd_mapped, qp, normals[qf], return_far=True)
             _warn_far_points(qp, far_left, extra_sections)
         fd = fd_mapped
     pq = np.where(qp[:, 2][None, :] <= 0.0, pq, 0.0)
@@ -1621,7 +1642,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
                            minlength=mesh.n_faces)
     # A large face carries its mean pressure (exact resultant force) plus nodal forces of
     # zero sum that restore the moment of the pressure's variation over it.
-    F_large = None if large_info is None else _large_face_moment_forces(
+    F_large = None if large_info is None else large_face_moment_forces(
         mesh, pq[:, n_coarse:], pf, qf[n_coarse:], qw[n_coarse:], r_nodes, r_shape)
 
     # -- masses and inertia --------------------------------------------------------------
@@ -1630,7 +1651,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         mp, mm = hydro_mass_points(analysis if model != "3d" else analysis_3d)
         W, err = distribute_points(mp, mesh.points)
         node_m = W.T @ mm
-        fi_pts = _inertia(fd, mp, mm)  # (n_w, n_p, 3)
+        fi_pts = inertia_forces(fd, mp, mm)  # (n_w, n_p, 3)
         Fin = np.stack([np.column_stack([W.T @ fi_pts[iw, :, c] for c in range(3)]) for iw in range(omegas.size)])
         mass_info = {"option": "hydro", "total_mass_kg": float(mm.sum()), "n_mass_points": int(mm.size),
                      "first_moment_error_max_m": float(err.max()),
@@ -1649,10 +1670,10 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
                                  f"got {node_m.size} values")
             mass_info = {"option": "array"}
         mass_info["total_mass_kg"] = float(node_m.sum())
-        Fin = _inertia(fd, mesh.points, node_m)
+        Fin = inertia_forces(fd, mesh.points, node_m)
     mass_info["nodal_total_kg"] = float(node_m.sum())
     mass_info["analysis_total_mass_kg"] = float(analysis.mass.total_mass)
-    s_ref, gb = _rigid(fd, ref[None, :])  # (n_w, 1, 3), (n_w, 3)
+    s_ref, gb = rigid_displacement(fd, ref[None, :])  # (n_w, 1, 3), (n_w, 3)
     w2 = fd.omega**2
     acc_t = -w2[:, None] * s_ref[:, 0, :]
     acc_r = -w2[:, None] * fd.rao[:, [2, 3, 4]]
@@ -1683,9 +1704,9 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         if F_large is not None:
             F_lg = (f * F_large[iw]).real
             Mp_sum = Mp_sum + np.cross(mesh.points - ref, F_lg).sum(axis=0)
-        pre = _pre_balance(Fp_sum, Mp_sum, F_mot.sum(axis=0), np.cross(mesh.points - ref, F_mot).sum(axis=0))
+        pre = pre_balance(Fp_sum, Mp_sum, F_mot.sum(axis=0), np.cross(mesh.points - ref, F_mot).sum(axis=0))
         if far_faces.any() or large_div.any():
-            pre["causes"] = _residual_causes(pre, fp_all, cen - ref, far_faces, large_div > 0,
+            pre["causes"] = residual_causes(pre, fp_all, cen - ref, far_faces, large_div > 0,
                                              None if F_lg is None else np.cross(mesh.points - ref, F_lg).sum(axis=0))
         if balance:
             fp = -(p[:, None] * va)
@@ -1765,7 +1786,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         meta.update(metadata)
     case_set = LoadCaseSet(mesh=mesh, cases=tuple(out_cases), metadata=meta, reference_point=ref,
                            omega=omegas, face_pressure_complex=pf)
-    _warn_pre_balance(out_cases, extra_sections, large_info, model)
+    warn_pre_balance(out_cases, extra_sections, large_info, model)
     for c in case_set.cases:
         eq = c.equilibrium
         pr = float(np.linalg.norm(eq.pressure_force))
