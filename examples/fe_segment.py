@@ -55,7 +55,7 @@ is the instant w t = theta, so a quantity X contributes Re[X exp(-i theta)]):
 * nodal inertia forces m (-a + g_b), a = -w^2 (xi2 - z xi4, xi3 + y xi4) and
   g_b = (-g xi4, 0) per unit mass, in (y, z).
 
-The pressure comes from :func:`swath_fe.loadcases.mapping.pressure_transfer` (model
+The pressure comes from :func:`swath_fe.loadcases.pressure.pressure_transfer` (model
 '2d', at the face centres with their normals) when that module exists and agrees with
 the panel values above to ``AGREE_RTOL`` (1 %) of their maximum; otherwise from this
 module's own 1:1 panel mapping (``pressure='auto'``; the summary says which).  The two
@@ -546,7 +546,7 @@ def pressure_transfer(analysis, seg: Segment, *, source: str = "auto") -> tuple[
     """Wetted-face pressure transfer functions and which mapping gave them.
 
     ``source``: 'own' (this module's 1:1 panel mapping), 'shared'
-    (:func:`swath_fe.loadcases.mapping.pressure_transfer`, model '2d', at the face
+    (:func:`swath_fe.loadcases.pressure.pressure_transfer`, model '2d', at the face
     centres) or 'auto' (shared when it exists and agrees with own to ``AGREE_RTOL``
     of the maximum, else own).
     """
@@ -554,7 +554,7 @@ def pressure_transfer(analysis, seg: Segment, *, source: str = "auto") -> tuple[
     if source == "own":
         return own, "own 1:1 panel mapping (examples/fe_segment.py)"
     try:
-        from swath_fe.loadcases.mapping import pressure_transfer as shared_pt
+        from swath_fe.loadcases.pressure import pressure_transfer as shared_pt
     except ImportError as exc:
         if source == "shared":
             raise
@@ -568,11 +568,11 @@ def pressure_transfer(analysis, seg: Segment, *, source: str = "auto") -> tuple[
             raise
         return own, f"own 1:1 panel mapping (shared mapping failed: {type(exc).__name__}: {exc})"
     if source == "shared" or diff <= AGREE_RTOL:
-        return shared, f"shared swath_fe.loadcases.mapping.pressure_transfer (max rel. diff to own {diff:.2e})"
+        return shared, f"shared swath_fe.loadcases.pressure.pressure_transfer (max rel. diff to own {diff:.2e})"
     # Say what the number is and what to do: "differs by 1.04e+00 of the max"
     # alone read like an error of the model (issue 26).
     return own, (f"own 1:1 panel mapping (examples/fe_segment.py): the shared mapping "
-                 f"(swath_fe.loadcases.mapping.pressure_transfer, model '2d') differs from it by up to "
+                 f"(swath_fe.loadcases.pressure.pressure_transfer, model '2d') differs from it by up to "
                  f"{100 * diff:.3g} % of the largest wetted-face pressure, more than the {100 * AGREE_RTOL:g} % "
                  "for which pressure='auto' takes the shared one; the two interpolate the section pressures "
                  "differently near the strut-hull corners; pass pressure='shared' to use it anyway")

@@ -15,7 +15,7 @@ import pytest
 
 import swath_fe.exporters as ex
 from swath_fe.loadcases import LoadCase, LoadCaseSet, TargetMesh
-from swath_fe.loadcases.mapping import balance_acceleration
+from swath_fe.loadcases.balance import balance_acceleration
 from swath_fe_plugins.fe_decks import connected_components, plan_supports
 from swath_fe_plugins.calculix import read_ccx_node_forces, read_ccx_reactions
 from conftest import ccx_or_skip

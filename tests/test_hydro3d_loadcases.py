@@ -260,7 +260,7 @@ def test_3d_load_cases_balance_and_their_residual_is_the_mapping_error(twin_3d):
     twin at 708 panels: 5.9 % of the ship's pressure resultant at the design
     phase (a heave error of 0.66 % of the demihull's force, amplified by the
     ship's cancelling resultant), 0.4 % of the demihull force."""
-    from swath_fe.loadcases.mapping import pressure_resultant_residual
+    from swath_fe.loadcases.balance import pressure_resultant_residual
 
     _, a3, design, _, cs = twin_3d
     F3, f_scale, m_scale = _force_3d(a3, design.omega)
@@ -400,7 +400,7 @@ def test_swath4_3d_load_cases_at_the_default_panels():
     from swath_fe.conventions import frequency_of_wavelength
     from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
     from swath_fe.loadcases import TargetMesh, build_load_cases, design_wave, phase_set
-    from swath_fe.loadcases.mapping import pressure_resultant_residual
+    from swath_fe.loadcases.balance import pressure_resultant_residual
 
     hull, s, m, _ = load_example(ROOT / "examples" / "swath4.toml", omega=np.linspace(0.5, 1.3, 9), adapt=False,
                                  workers=1)
@@ -449,7 +449,7 @@ def test_spectral_cases_on_the_3d_backend_rebuild_its_phase_set(twin_3d):
     round-off (as tests/test_spectral.py checks for the strip model), each case is
     balanced, and the 3D cut moment rebuilt at the design phase is the design level."""
     from swath_fe.loadcases import spectral_load_cases
-    from swath_fe.loadcases.mapping import pressure_resultant_residual
+    from swath_fe.loadcases.balance import pressure_resultant_residual
 
     def rel(x, y):
         return float(np.abs(x - y).max() / np.abs(y).max())

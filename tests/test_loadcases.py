@@ -30,7 +30,7 @@ from swath_fe.loadcases import (
     regular_cases,
     response_at,
 )
-from swath_fe.loadcases.mapping import pressure_resultant_residual
+from swath_fe.loadcases.balance import pressure_resultant_residual
 from swath_fe.mass import MassConfig
 from swath_fe.motions import section_matrices
 from swath_fe.statistics import SeaState

@@ -27,10 +27,12 @@ import logging
 import numpy as np
 import pytest
 
-import swath_fe.loadcases.mapping as mp
 from swath_fe.analysis import AnalysisSettings, analyse
 from swath_fe.geometry import Hull
 from swath_fe.loadcases import TargetMesh, build_load_cases, regular_cases
+from swath_fe.loadcases.contour_search import far_points
+from swath_fe.loadcases.quadrature import face_quadrature, large_face_moment_forces, refined_quadrature
+from swath_fe.loadcases.section_data import frequency_data
 from swath_fe.mass import MassConfig
 
 L, TAPER = 40.0, 2.0  # m: length, taper length at each end
@@ -105,11 +107,11 @@ def mapped(analysis, cases):
     out = {}
     for name, xs in (("sliver", SLIVER_XS), ("fine", FINE_XS)):
         rec = _Records()
-        logging.getLogger("swath_fe.loadcases.mapping").addHandler(rec)
+        logging.getLogger("swath_fe.loadcases").addHandler(rec)
         try:
             out[name] = (build_load_cases(analysis, target(xs), cases), rec.messages)
         finally:
-            logging.getLogger("swath_fe.loadcases.mapping").removeHandler(rec)
+            logging.getLogger("swath_fe.loadcases").removeHandler(rec)
     return out
 
 
@@ -135,9 +137,9 @@ def test_far_points_at_both_ends_get_sections_and_none_remain(analysis, mapped):
         assert np.allclose(aft, L - fwd[::-1], atol=1e-3)
     # the far points were at both ends before the sections (the analysis' own stations)
     mesh = target(SLIVER_XS)
-    qp, qf, _ = mp.face_quadrature(mesh)
-    fd = mp.frequency_data(analysis, analysis.omega[:1])
-    far = mp.far_points(fd, qp, mesh.face_normals[qf])
+    qp, qf, _ = face_quadrature(mesh)
+    fd = frequency_data(analysis, analysis.omega[:1])
+    far = far_points(fd, qp, mesh.face_normals[qf])
     assert (qp[far, 0] < 2.0).sum() > 0 and (qp[far, 0] > 38.0).sum() == (qp[far, 0] < 2.0).sum()
 
 
@@ -197,14 +199,14 @@ def test_refined_rule_and_moment_forces_on_one_long_triangle(n):
     second moment); the forces of the moment part sum to zero."""
     v = np.array([[2.0, 1.0, -1.0], [38.0, 1.2, -0.8], [38.0, 1.0, -1.5]])
     mesh = TargetMesh(points=v, cells=[("tri", np.array([[0, 1, 2]]))])
-    qp, qf, qw, nodes, shape = mp.refined_quadrature(mesh, np.array([n]))
+    qp, qf, qw, nodes, shape = refined_quadrature(mesh, np.array([n]))
     c0, cvec = 1.0e4, np.array([300.0, -50.0, 80.0])
     pq = (c0 + qp @ cvec)[None, :].astype(complex)
     pf = np.bincount(qf, weights=qw * pq[0].real, minlength=1)[None, :].astype(complex)
     va = mesh.face_vector_areas[0]
     A, nrm, cen = np.linalg.norm(va), va / np.linalg.norm(va), v.mean(axis=0)
     assert pf[0, 0].real == pytest.approx(c0 + cen @ cvec, rel=1e-13)
-    F = mp.large_face_moment_forces(mesh, pq, pf, qf, qw, nodes, shape)[0].real
+    F = large_face_moment_forces(mesh, pq, pf, qf, qw, nodes, shape)[0].real
     assert np.abs(F.sum(axis=0)).max() < 1e-9 * c0 * A
     d = v - cen
     first = A * ((c0 + cen @ cvec) * cen + sum(di * (cvec @ di) for di in d) / 12.0)  # integral of x p dA

@@ -462,10 +462,10 @@ def test_grid_projection_equals_the_search_over_every_panel(small_analysis):
     foot and distance as a search over every panel: points on and near the
     contour, far off it (outside the grid), with and without normals, some
     pointing the wrong way."""
-    from swath_fe.loadcases import mapping
+    from swath_fe.loadcases import contour_search, section_data
 
-    fd = mapping.frequency_data(small_analysis, None)
-    geom = next(iter(mapping.section_geometries(fd).values()))
+    fd = section_data.frequency_data(small_analysis, None)
+    geom = next(iter(contour_search.section_geometries(fd).values()))
     rng = np.random.default_rng(7)
     for side in geom.sides.values():
         K = side.a.shape[0]
@@ -503,7 +503,7 @@ def test_mass_transfer_outside_the_nodes_hull_is_the_least_squares_projection():
     reproduced exactly."""
     from scipy.optimize import nnls
 
-    from swath_fe.loadcases.mapping import distribute_lp
+    from swath_fe.loadcases.distribution import distribute_lp
 
     g = np.linspace(0.0, 1.0, 9)
     nodes = np.array([(x, y, z) for x in g for y in g for z in (0.0, 0.25, 0.5)])  # 243 nodes, box 1 x 1 x 0.5

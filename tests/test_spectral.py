@@ -50,7 +50,7 @@ from swath_fe.loadcases import (
     spectral_frequencies,
     spectral_load_cases,
 )
-from swath_fe.loadcases.mapping import pressure_resultant_residual
+from swath_fe.loadcases.balance import pressure_resultant_residual
 from swath_fe.mass import MassConfig
 from test_exporters import _nastran_float, parse_bdf
 from test_loadcases import TWIN, structured_mesh

@@ -2,7 +2,7 @@
 
 The total linear pressure per unit wave amplitude at a wetted point (x, y, z)
 (theory.md section 2, the same sum as the strip mapping in
-:mod:`swath_fe.loadcases.mapping`, with the 3D potentials)::
+:mod:`swath_fe.loadcases.pressure`, with the 3D potentials)::
 
     p = rho g exp(K z + i K y)                      incident, ANALYTIC at the point
       + p_D(panel)                                  diffraction

@@ -85,7 +85,7 @@ def pressure_at_points(fd: FrequencyData, points: np.ndarray, normals: np.ndarra
     wave amplitude, or ``(total, parts)`` with ``components``.
 
     ``return_far``: also return the (n,) bool mask of the far points (see
-    :func:`far_points`), and do not warn about them: the caller adds mapping sections
+    :func:`~swath_fe.loadcases.contour_search.far_points`), and do not warn about them: the caller adds mapping sections
     there first.
     """
     if fd.hydro3d is not None:

@@ -28,7 +28,8 @@ Headings: the strip theory and the 3D backend of this project compute beam seas 
 length 1 today) so that files and readers need not change when oblique seas come.
 
 Imports: numpy, :mod:`swath_fe.conventions` and the siblings :mod:`.cases`,
-:mod:`.container` and :mod:`.mapping` (public names only).
+:mod:`.container`, :mod:`.mapping`, :mod:`.distribution`, :mod:`.inertia` and
+:mod:`.section_data` (public names only).
 """
 
 from __future__ import annotations
@@ -52,7 +53,10 @@ from .container import (
     TargetMesh,
     spectral_case_name,
 )
-from .mapping import build_load_cases, distribute_points, frequency_data, hydro_mass_points, mesh_nodal_masses
+from .distribution import distribute_points
+from .inertia import hydro_mass_points, mesh_nodal_masses
+from .mapping import build_load_cases
+from .section_data import frequency_data
 
 LOG = logging.getLogger(__name__)
 
@@ -171,7 +175,7 @@ def spectral_load_cases(analysis, target: TargetMesh, *, omegas=None, n_frequenc
     masses : {'hydro', 'mesh'} or (n_nodes,) array
         As for ``build_load_cases``, which gets it unchanged.  The nodal masses it
         balances with (for ``'hydro'`` the mass elements moved to the nodes by
-        :func:`~swath_fe.loadcases.mapping.distribute_points`, deterministic) are
+        :func:`~swath_fe.loadcases.distribution.distribute_points`, deterministic) are
         computed once more here and kept, to make the nodal forces of a case again.
     reference_point : (3,) float, m
         Moment reference of the residuals and of the rigid-body accelerations.
