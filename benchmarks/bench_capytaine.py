@@ -92,12 +92,13 @@ def profile(be, omega: float) -> None:
 
 def convergence(hull, cfg, lam_over_b) -> None:
     from swath_fe.conventions import frequency_of_wavelength
-    from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
+    from swath_fe.geometry import overall_beam
+    from swath_fe.hydro3d.analysis3d import analyse_3d
     from swath_fe.hydro3d.capytaine_backend import CapytaineBackend
     from swath_fe.hydro3d.mesh import DEFAULT_PANELS
 
     st = cfg.settings(workers=1)
-    w = frequency_of_wavelength(np.asarray(lam_over_b) * overall_beam(hull), st.g)
+    w = frequency_of_wavelength(np.asarray(lam_over_b) * overall_beam(hull=hull), st.g)
     got = {}
     for n in (DEFAULT_PANELS, 4500):
         be = CapytaineBackend(hull, panels=n, rho=st.rho, g=st.g)

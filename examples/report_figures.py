@@ -80,7 +80,8 @@ class ShipResult:
     """One ship's analysis plus the low-frequency tail, concatenated for plotting."""
 
     def __init__(self, key, analysis, tail, cfg):
-        from swath_fe.curphey_lee_scales import ReportScales, closing_metrics, overall_beam
+        from swath_fe.curphey_lee_scales import ReportScales, closing_metrics
+        from swath_fe.geometry import overall_beam
 
         self.key = key
         self.a = analysis

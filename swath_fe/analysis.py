@@ -56,7 +56,7 @@ from typing import Any
 
 import numpy as np
 
-from .geometry import KIND_DRY, Hull, station_sections
+from .geometry import KIND_DRY, Hull, demihull_max_beam, overall_beam, station_sections
 from .hydro.resonance import Resonance, find_resonances
 from .gap_bands import band_mask, find_gap_bands
 from .hydro.strips import StripSolution, default_workers, section_key, solve_stations
@@ -482,25 +482,6 @@ class Analysis:
     def lambda_over_bm(self) -> np.ndarray:
         """(n_omega,) float: wavelength / B_m, B_m the maximum overall beam."""
         return self.wavelength / self.b_m
-
-
-def overall_max_beam(stations) -> float:
-    """B_m, the report's beam scale: the largest overall breadth of the
-    wetted sections, m (for a twin hull: hull separation + one demihull's
-    maximum beam; for a monohull its beam)."""
-    from .curphey_lee_scales import overall_beam
-
-    return overall_beam(stations)
-
-
-def demihull_max_beam(stations) -> float:
-    """The largest breadth of one demihull section over the stations, m."""
-    best = 0.0
-    for st in stations:
-        for c in st.contours:
-            c = np.asarray(c)
-            best = max(best, float(np.ptp(c[:, 0])))
-    return best
 
 
 def base_grid(b_m: float, settings: AnalysisSettings) -> np.ndarray:
@@ -946,15 +927,6 @@ JUDGED_OVERALL_BEAMS = 1.7  # judged wavelengths: above this many overall beams 
 JUDGED_RESONANCE_BAND = 0.03  # ... and farther than this (relative, in wavelength) from a gap resonance
 
 
-def overall_beam(stations) -> float:
-    """Largest overall beam of the wet stations (both demihulls of a twin), m."""
-    best = 0.0
-    for st in stations:
-        pts = np.vstack([np.asarray(c, dtype=float) for c in st.contours])
-        best = max(best, 2 * float(pts[:, 0].max()) if st.mirror else float(np.ptp(pts[:, 0])))
-    return best
-
-
 def judged_frequencies(omega, stations, resonances, g: float = 9.81) -> np.ndarray:
     """(n_omega,) bool: wavelengths above 1.7 overall beams and farther than
     3 % from every reported gap resonance (the accuracy criterion's band)."""
@@ -1095,7 +1067,7 @@ def check_before_analysis(hull: Hull, settings: AnalysisSettings, mass_cfg: Mass
     if not stations:
         raise ValueError(f"{source}: no wet station: the hull does not reach below the waterline")
     ship = _ship_mass(stations, settings, mass_cfg, hydro, source)
-    b_m = overall_max_beam(stations)
+    b_m = overall_beam(stations)
     omega = np.sort(np.asarray(settings.omega, dtype=float)) if settings.omega is not None else \
         np.sort(base_grid(b_m, settings))
     for i, ss in enumerate(sea_states):
@@ -1150,7 +1122,7 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
     for s in all_st:
         if s.note:
             notes.append(f"station x = {s.x:.4g} m: {s.note}")
-    b_m = overall_max_beam(stations)
+    b_m = overall_beam(stations)
     sections = _sections(stations, settings.n_panels)
     # the largest section: the resonance search and the junction line; the
     # midship section: the report's 2D model

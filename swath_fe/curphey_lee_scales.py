@@ -37,8 +37,9 @@ the wavelengths in demihull beams (``*_lambda_over_bdemihull``).
 Everything here is a pure function (no analysis is run); :func:`closing_metrics`
 reads an existing :class:`swath_fe.analysis.Analysis`.
 
-May import numpy and :mod:`swath_fe.analysis` (for :func:`closing_metrics`); nothing
-imports it but the CLI, the report and the figure scripts.
+May import numpy and :mod:`swath_fe.geometry` (the beams, for :func:`closing_metrics`,
+which reads an analysis without importing :mod:`swath_fe.analysis`); nothing imports it
+but the CLI, the report and the figure scripts.
 """
 
 from __future__ import annotations
@@ -59,7 +60,6 @@ __all__ = [
     "wave_number",
     "heave_nondim",
     "roll_nondim",
-    "overall_beam",
     "section_draft",
     "resonance_mask",
     "diffraction_peak",
@@ -214,17 +214,6 @@ class ReportScales:
 # ---------------------------------------------------------------------------
 
 
-def overall_beam(stations) -> float:
-    """Largest overall breadth of the wetted sections, m (both demihulls for a twin hull)."""
-    best = 0.0
-    for st in stations:
-        for c in st.contours:
-            y = np.asarray(c, dtype=float)[:, 0]
-            b = 2.0 * float(np.abs(y).max()) if st.mirror else float(np.ptp(y))
-            best = max(best, b)
-    return best
-
-
 def section_draft(stations) -> float:
     """Draft H, m: depth of the lowest wetted point below the waterline."""
     return -min(float(np.asarray(c, dtype=float)[:, 1].min()) for st in stations for c in st.contours)
@@ -325,7 +314,7 @@ def closing_metrics(analysis, *, reference: dict | None = None, scales: ReportSc
     b_m = float(a.b_m)
     b_dh = float(getattr(a, "b_demihull", float("nan")))
     if not math.isfinite(b_dh):
-        from .analysis import demihull_max_beam
+        from .geometry import demihull_max_beam
 
         b_dh = demihull_max_beam(a.stations)
     draft = section_draft(a.stations)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from swath_fe import curphey_lee_scales as rs
+from swath_fe.geometry import demihull_max_beam, overall_beam
 
 LT = 1016.047  # kg per long ton
 FT = 0.3048
@@ -71,10 +72,20 @@ def test_motion_nondim():
 def test_geometry_helpers():
     c = np.array([[8.0, 0.0], [8.0, -5.0], [12.0, -6.0], [14.0, 0.0]])
     st = SimpleNamespace(contours=(c,), mirror=True)
-    assert rs.overall_beam([st]) == pytest.approx(28.0)
+    # B_m of a twin = hull separation (2 x 11 m) + demihull beam (6 m), theory.md section 6
+    assert overall_beam([st]) == pytest.approx(28.0)
+    assert demihull_max_beam([st]) == pytest.approx(6.0)
     assert rs.section_draft([st]) == pytest.approx(6.0)
     mono = SimpleNamespace(contours=(c,), mirror=False)
-    assert rs.overall_beam([mono]) == pytest.approx(6.0)
+    assert overall_beam([mono]) == pytest.approx(6.0)
+    # an unmirrored station with both demihulls: the breadth of its contours together
+    # (y from -14 to 14), not of one contour (the removed curphey_lee_scales.overall_beam
+    # gave 6 m here)
+    both = SimpleNamespace(contours=(c, c * np.array([-1.0, 1.0])), mirror=False)
+    assert overall_beam([both]) == pytest.approx(28.0)
+    assert demihull_max_beam([both]) == pytest.approx(6.0)
+    with pytest.raises(TypeError, match="exactly one"):
+        overall_beam()
 
 
 def test_resonance_mask_and_peak():

@@ -65,7 +65,7 @@ def test_estimate_is_its_definition_against_the_levels():
     w = np.min([sol.richardson_weight for sol in a.strips_undamped.solutions], axis=0)
     assert np.any(w >= 1.0)
     # the floor's scale: the largest |R_x| over the wavelengths above 1.7 overall beams
-    from swath_fe.analysis import overall_beam
+    from swath_fe.geometry import overall_beam
 
     long_ = a.wavelength > 1.7 * overall_beam(a.stations)
     assert long_.all()  # on these frequencies; see test_floor_ignores_the_short_waves
@@ -94,7 +94,7 @@ def test_floor_ignores_the_short_waves():
     # scale is the response's largest value above that wavelength only, so
     # a short-wave spike (an ideal-flow gap resonance can make the yaw 300
     # times its long-wave maximum) does not set it.
-    from swath_fe.analysis import overall_beam
+    from swath_fe.geometry import overall_beam
     from swath_fe.config import load_example
     from swath_fe.conventions import frequency_of_wavelength
 

@@ -41,12 +41,13 @@ LAMBDA_OVER_B = (3.5, 6.0)
 def swath4_3d():
     from swath_fe.config import load_config
     from swath_fe.conventions import frequency_of_wavelength
-    from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
+    from swath_fe.geometry import overall_beam
+    from swath_fe.hydro3d.analysis3d import analyse_3d
     from swath_fe.hydro3d.capytaine_backend import CapytaineBackend
 
     cfg = load_config(ROOT / "examples" / "swath4.toml")
     hull, st = cfg.hull(), cfg.settings(workers=1)
-    w = frequency_of_wavelength(np.array(LAMBDA_OVER_B) * overall_beam(hull), st.g)
+    w = frequency_of_wavelength(np.array(LAMBDA_OVER_B) * overall_beam(hull=hull), st.g)
     be = CapytaineBackend(hull, rho=st.rho, g=st.g)  # the default panels
     return hull, analyse_3d(hull, st, cfg.mass(), w, workers=1, backend=be)
 

@@ -398,14 +398,15 @@ def test_swath4_3d_load_cases_at_the_default_panels():
     from swath_fe.analysis import analyse
     from swath_fe.config import load_example
     from swath_fe.conventions import frequency_of_wavelength
-    from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
+    from swath_fe.geometry import overall_beam
+    from swath_fe.hydro3d.analysis3d import analyse_3d
     from swath_fe.loadcases import TargetMesh, build_load_cases, design_wave, phase_set
     from swath_fe.loadcases.balance import pressure_resultant_residual
 
     hull, s, m, _ = load_example(ROOT / "examples" / "swath4.toml", omega=np.linspace(0.5, 1.3, 9), adapt=False,
                                  workers=1)
     a = analyse(hull, s, m)
-    w = frequency_of_wavelength(np.linspace(3.0, 4.2, 5) * overall_beam(hull), s.g)
+    w = frequency_of_wavelength(np.linspace(3.0, 4.2, 5) * overall_beam(hull=hull), s.g)
     a3 = analyse_3d(hull, s, m, np.sort(w), workers=1, cuts=a.settings.cuts, ship=a.mass)
     t0 = time.perf_counter()
     design = design_wave(a, model="3d", analysis_3d=a3)

@@ -28,12 +28,12 @@ import pytest
 
 from swath_fe.analysis import model_2d
 from swath_fe.config import load_example
-from swath_fe.geometry import KIND_DRY, station_sections
+from swath_fe.geometry import KIND_DRY, overall_beam, station_sections
 from swath_fe.hydro.strips import StripSolution, solve_stations
 from swath_fe.cut_loads import Cut
 from swath_fe.mass import build_ship_mass, section_layout
 from swath_fe.model2d import PSEUDO_BODY, midship_index
-from swath_fe.curphey_lee_scales import diffraction_peak, overall_beam
+from swath_fe.curphey_lee_scales import diffraction_peak
 from swath_fe.roll_damping import contour_roll_shape
 
 from pathlib import Path

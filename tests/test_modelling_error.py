@@ -39,7 +39,8 @@ def test_peak_check_gives_the_strip_3d_ratios_at_the_peak_and_the_design_wave(tm
     from swath_fe.cli import format_summary_table
     from swath_fe.config import load_config
     from swath_fe.conventions import wavelength
-    from swath_fe.hydro3d.compare import PEAK_WINDOW, overall_beam, window_peak
+    from swath_fe.geometry import overall_beam
+    from swath_fe.hydro3d.compare import PEAK_WINDOW, window_peak
     from swath_fe.pipeline import SUMMARY_SCHEMA_PATH, run
 
     cfg = _case(tmp_path, "\n[hydro]\npanels = 600\nn_frequencies = 4\ncompare = true\n"
@@ -49,7 +50,7 @@ def test_peak_check_gives_the_strip_3d_ratios_at_the_peak_and_the_design_wave(tm
     jsonschema.Draft202012Validator(json.loads(Path(SUMMARY_SCHEMA_PATH).read_text())).validate(doc)
     a, a3 = res.analysis, res.analysis_3d
     # the 3D frequencies: around the strip peak
-    b = overall_beam(a.hull)
+    b = overall_beam(hull=a.hull)
     _, lam_peak = window_peak(wavelength(a.omega, a.settings.g) / b, a.loads.total("crossdeck_midpoint", "M"), 1.5, 10.0,
                         [(wavelength(r.omega + 10 * r.half_width, a.settings.g) / b,
                           wavelength(r.omega - 10 * r.half_width, a.settings.g) / b) for r in a.resonances])

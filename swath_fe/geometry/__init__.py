@@ -24,6 +24,7 @@ Modules (each imports only those listed before it, numpy, trimesh and swath_fe.c
                       integrals over the wetted mesh
     ``hull``          :class:`Hull`: loading, checks, stations, hydrostatics
     ``placement``     :func:`check_placement` (unit, monohull, draft plausibility)
+    ``beams``         :func:`overall_beam` (B_m) and :func:`demihull_max_beam`
     ``meshing``       mesh builders for parametric hulls (not re-exported)
 
 This ``__init__`` only re-exports the public names.
@@ -57,6 +58,7 @@ Orientation conventions used throughout
 
 from __future__ import annotations
 
+from .beams import demihull_max_beam, overall_beam
 from .hull import Hull
 from .hydrostatics import Hydrostatics, Particulars
 from .placement import PLAUSIBLE_LENGTH, check_placement
@@ -98,4 +100,6 @@ __all__ = [
     "station_section",
     "station_sections",
     "topology",
+    "overall_beam",
+    "demihull_max_beam",
 ]

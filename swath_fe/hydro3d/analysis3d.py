@@ -67,6 +67,7 @@ import numpy as np
 
 from ..conventions import COMPONENTS, frequency_of_wavelength, wavelength
 from ..cut_loads import Cut, CutLoads
+from ..geometry import overall_beam
 from ..mass import MassConfig, build_ship_mass, section_layout
 from ..motions import (MODES_3D, Motions, coupled_periods, period_notes, uncoupled_periods, mode_shapes_2d,
                        transfer_matrix)
@@ -377,12 +378,6 @@ def cut_loads_3d(hydro: HydroResult, ship, motions: Motions, cuts) -> CutLoads3D
 
 
 # ---------------------------------------------------------------- pipeline
-def overall_beam(hull) -> float:
-    """Maximum overall beam of the wetted hull (both demihulls), m."""
-    t = hull.wetted_triangles
-    return float(np.ptp(t[:, :, 1]))
-
-
 def choose_frequencies(omega, curves, n: int, *, g: float = 9.81, b_overall: float,
                        lambda_range=(1.5, 25.0)) -> np.ndarray:
     """``n`` frequencies for the 3D solution, placed where the strip result
@@ -592,6 +587,6 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
     mot = solve_motions(damped, ship)
     loads = cut_loads_3d(damped, ship, mot, cuts)
     return Analysis3D(hydro=res, mesh=getattr(backend, "mesh", None), mass=ship, motions=mot, loads=loads,
-                      omega=res.omega, b_overall=overall_beam(hull), seconds=secs,
+                      omega=res.omega, b_overall=overall_beam(hull=hull), seconds=secs,
                       workers=1 if workers is None else int(workers), notes=tuple(mot.notes), backend=backend,
                       roll_damping=rd if lin is not None else None, roll_linearisation=lin)

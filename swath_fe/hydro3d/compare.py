@@ -24,7 +24,8 @@ import math
 import numpy as np
 
 from ..conventions import COMPONENTS, wavelength
-from .analysis3d import Analysis3D, analyse_3d, choose_frequencies, overall_beam
+from ..geometry import overall_beam
+from .analysis3d import Analysis3D, analyse_3d, choose_frequencies
 
 MOTION_MODES = ("sway", "heave", "roll")
 
@@ -35,7 +36,7 @@ def run_compare(analysis, mass_cfg, *, n_frequencies: int = 24, workers=None, sc
     ``n_frequencies`` frequencies chosen from the strip midpoint M and V2
     (or at ``omega``, rad/s, when given: e.g. :func:`peak_frequencies`)."""
     hull = analysis.hull
-    b = overall_beam(hull)
+    b = overall_beam(hull=hull)
     curves = [analysis.loads.total("crossdeck_midpoint", c) for c in ("M", "V2")]
     w = np.sort(np.asarray(omega, dtype=float)) if omega is not None else \
         choose_frequencies(analysis.omega, curves, n_frequencies, g=analysis.settings.g, b_overall=b,
@@ -61,7 +62,7 @@ def peak_frequencies(analysis, n: int, *, cut: str = "crossdeck_midpoint", compo
 
     if n < 2:
         raise ValueError(f"[hydro] n_frequencies must be >= 2 for compare_frequencies = 'peak', got {n}")
-    b = overall_beam(analysis.hull)
+    b = overall_beam(hull=analysis.hull)
     g = analysis.settings.g
     lam = wavelength(analysis.omega, g) / b
     excl = [(wavelength(r.omega + 10 * r.half_width, g) / b, wavelength(max(r.omega - 10 * r.half_width, 1e-9), g) / b)

@@ -24,7 +24,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from swath_fe.analysis import analyse, judged_frequencies, overall_beam  # noqa: E402
+from swath_fe.analysis import analyse, judged_frequencies  # noqa: E402
+from swath_fe.geometry import overall_beam  # noqa: E402
 from swath_fe.config import load_example  # noqa: E402
 from swath_fe.conventions import COMPONENTS, STANDARD_CUTS  # noqa: E402
 
