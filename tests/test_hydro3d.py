@@ -86,12 +86,13 @@ def test_default_panels_converged_on_swath4(swath4_hull):
     pytest.importorskip("capytaine")
     from swath_fe.config import load_config
     from swath_fe.conventions import frequency_of_wavelength
-    from swath_fe.hydro3d.analysis3d import analyse_3d, overall_beam
+    from swath_fe.geometry import overall_beam
+    from swath_fe.hydro3d.analysis3d import analyse_3d
     from swath_fe.hydro3d.capytaine_backend import CapytaineBackend
 
     cfg = load_config(ROOT / "examples" / "swath4.toml")
     hull, settings, mass = cfg.hull(), cfg.settings(workers=1), cfg.mass()
-    w = frequency_of_wavelength(np.array([3.5, 4.0]) * overall_beam(hull), settings.g)
+    w = frequency_of_wavelength(np.array([3.5, 4.0]) * overall_beam(hull=hull), settings.g)
     got = []
     for n in (DEFAULT_PANELS, 4500):
         be = CapytaineBackend(hull, panels=n, rho=settings.rho, g=settings.g)
@@ -179,6 +180,18 @@ def test_missing_capytaine_gives_a_clear_error(monkeypatch, prismatic):
     _, hull = prismatic
     with pytest.raises(ImportError, match=r"pip install 'swath-fe\[3d\]'"):
         capytaine_backend.CapytaineBackend(hull, panels=500)
+
+
+def test_backends_are_found_by_name():
+    """The built-in Capytaine backend comes from the explicit table of
+    hydro3d.backend (imported on first use), not from a module that registers
+    itself when imported; an unknown name is an error naming the known ones."""
+    from swath_fe.hydro3d import backend, capytaine_backend
+
+    assert backend.BUILTIN_BACKENDS["capytaine"] == (capytaine_backend.__name__, "make_backend")
+    assert backend.get_backend("capytaine") is capytaine_backend.make_backend
+    with pytest.raises(ValueError, match=r"backend = 'wamit': unknown backend; the backends are \['capytaine', 'strip'\]"):
+        backend.get_backend("wamit")
 
 
 # ---------------------------------------------------------------- Capytaine

@@ -17,13 +17,15 @@ F_rad,i = (w^2 A_ij + i w B_ij) xi_j.  Pressures are per unit wave amplitude
 
 Backends are registered by name in :data:`BACKENDS` (``register_backend``);
 the built-in ones are ``"strip"`` (this module) and ``"capytaine"``
-(:mod:`swath_fe.hydro3d.capytaine_backend`, optional extra ``[3d]``).
+(:mod:`swath_fe.hydro3d.capytaine_backend`, optional extra ``[3d]``, found by
+:func:`get_backend` in :data:`BUILTIN_BACKENDS` and imported on first use).
 
 May import numpy, :mod:`swath_fe.motions` and the hydro3d package only.
 """
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -217,6 +219,11 @@ def from_pressures(name, omega, pressure, panels, rho, g, seconds, info) -> Hydr
 # ------------------------------------------------------------ registry
 BACKENDS: dict = {}
 
+#: The built-in backends outside this module, imported on first use (Capytaine is an
+#: optional extra): name -> (module, name of its factory).  A table rather than a
+#: module that registers itself on import: this module imports none of them.
+BUILTIN_BACKENDS = {"capytaine": ("swath_fe.hydro3d.capytaine_backend", "make_backend")}
+
 
 def register_backend(name: str, factory) -> None:
     """Register ``factory(hull, **options) -> object with .solve(omega, ...)``
@@ -227,8 +234,9 @@ def register_backend(name: str, factory) -> None:
 def get_backend(name: str):
     """The factory registered under ``name``; ValueError naming the known
     ones otherwise."""
-    if name == "capytaine" and name not in BACKENDS:
-        from . import capytaine_backend  # noqa: F401  (registers itself)
+    if name not in BACKENDS and name in BUILTIN_BACKENDS:
+        module, factory = BUILTIN_BACKENDS[name]
+        BACKENDS[name] = getattr(importlib.import_module(module), factory)
     if name not in BACKENDS:
         raise ValueError(f"[hydro] backend = {name!r}: unknown backend; the backends are {sorted(set(BACKENDS) | {'strip', 'capytaine'})}")
     return BACKENDS[name]

@@ -38,7 +38,7 @@ import time
 
 import numpy as np
 
-from .backend import MODES, Panels, from_pressures, register_backend
+from .backend import MODES, Panels, from_pressures
 from .mesh import DEFAULT_PANELS, PanelMesh, build_panel_mesh
 
 LOG = logging.getLogger(__name__)
@@ -217,8 +217,7 @@ class CapytaineBackend:
         return d
 
 
-def _factory(hull, **options):
+def make_backend(hull, **options):
+    """The ``"capytaine"`` backend of :func:`swath_fe.hydro3d.backend.get_backend`:
+    ``CapytaineBackend(hull, **options)``."""
     return CapytaineBackend(hull, **options)
-
-
-register_backend("capytaine", _factory)
