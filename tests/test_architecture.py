@@ -112,3 +112,129 @@ def test_tests_examples_and_benchmarks_use_public_names(path):
         elif imported and f"{mod}.{imported}" in known and _private_module(f"{mod}.{imported}"):
             bad.append(f"line {line}: imports private module {mod}.{imported}")
     assert not bad, f"{path.relative_to(ROOT)}: " + "; ".join(bad)
+
+
+# --------------------------------------------------------------------------------------
+# No import cycles (issue 21): the import graph of swath_fe, module-level and
+# function-level imports alike (an import moved into a function to dodge a cycle is
+# still a cycle), must be acyclic.
+# --------------------------------------------------------------------------------------
+def _resolve(name: str, known: set[str]) -> str | None:
+    """The project module an import names: itself, or the package that holds the
+    imported name (``from pkg import name`` where name is no submodule)."""
+    while name and name not in known:
+        name = name.rpartition(".")[0]
+    return name or None
+
+
+def import_graph(package: str = "swath_fe") -> dict[str, dict[str, list[int]]]:
+    """{module: {imported project module: [lines]}} of every module of ``package``.
+
+    ``from a.b import c`` is an edge to ``a.b.c`` if that is a module, else to
+    ``a.b``; the implicit import of a parent package by its submodules is not an
+    edge (every package would otherwise form a cycle with its modules)."""
+    mods = {name: (path, is_pkg) for name, path, is_pkg in MODULES if name.split(".")[0] == package}
+    known = set(mods)
+    graph: dict[str, dict[str, list[int]]] = {m: {} for m in mods}
+    for m, (path, is_pkg) in mods.items():
+        for mod, imported, line in _imports(m, path, is_pkg):
+            target = f"{mod}.{imported}" if imported and f"{mod}.{imported}" in known else mod
+            r = _resolve(target, known)
+            if r and r != m:
+                graph[m].setdefault(r, []).append(line)
+    return graph
+
+
+def import_cycles(graph: dict[str, dict[str, list[int]]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), each
+    sorted: every import cycle lies in one."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out: list[list[str]] = []
+    counter = 0
+
+    def visit(v: str) -> None:
+        nonlocal counter
+        index[v] = low[v] = counter
+        counter += 1
+        stack.append(v)
+        on_stack.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_import_cycle_detection_finds_a_planted_cycle():
+    """The control of the test below: a two-module cycle, a three-module cycle and an
+    acyclic edge, found and not found as they should be."""
+    g = {"a": {"b": [1]}, "b": {"a": [2]}, "c": {"d": [1]}, "d": {"e": [1]}, "e": {"c": [5]}, "f": {"a": [1]}}
+    assert import_cycles(g) == [["a", "b"], ["c", "d", "e"]]
+    assert import_cycles({"a": {"b": [1]}, "b": {}}) == []
+
+
+def test_no_import_cycle_in_swath_fe():
+    graph = import_graph("swath_fe")
+    assert "swath_fe.loadcases.mapping" in graph and graph["swath_fe.loadcases.mapping"]
+    cycles = import_cycles(graph)
+    lines = []
+    for comp in cycles:
+        lines.append(" <-> ".join(comp))
+        for a in comp:
+            for b, at in sorted(graph[a].items()):
+                if b in comp:
+                    lines.append(f"    {a} imports {b} (line {', '.join(map(str, at))})")
+    assert not cycles, "import cycles in swath_fe:\n" + "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------
+# Module size (issue 21): a module holds one job, in at most about 600 lines; a
+# longer one is listed here with the single concern it holds.
+# --------------------------------------------------------------------------------------
+MAX_MODULE_LINES = 600
+LONG_MODULES = {
+    "swath_fe.analysis": "the strip analysis of one hull (grid, section solves, motions, cut loads, accuracy "
+                         "estimate); issue 21 points 1-2 rework it into one Analysis for every backend",
+    "swath_fe.config": "the config reader: the TOML file's keys, checked, into the pipeline's inputs",
+    "swath_fe.pipeline": "the run orchestrator: one config through every stage to the output directory",
+    "swath_fe.roll_damping": "viscous roll damping (linear and cross-flow drag parts) and its linearisation",
+    "swath_fe.mass": "the mass model: the ship's mass, CG and inertia and their split over the sections",
+    "swath_fe.sweep": "design spirals: hull variants evaluated in parallel, locally or on Dask",
+    "swath_fe.geometry.hull": "the Hull record: a placed, validated triangle mesh and its cuts into stations",
+    "swath_fe.hydro.section": "section geometry: validated body contours and their panelling",
+    "swath_fe.hydro.solver": "the Frank close-fit source solver of one section",
+    "swath_fe.loadcases.container": "the load-case container (TargetMesh, LoadCase, LoadCaseSet, spectral sets), "
+                                    "the one exchange type between the loads stage and the exporters",
+    "swath_fe.loadcases.readers": "the FE shell-mesh readers (one per format) into a TargetMesh",
+    "swath_fe.statistics.long_term_statistics": "long-term statistics of linear responses over a scatter diagram",
+    "swath_fe.statistics.response": "short-term statistics of a linear response in irregular seas",
+}
+
+
+def test_no_module_over_600_lines_unless_listed_with_its_concern():
+    sizes = {name: len(path.read_text().splitlines()) for name, path, _ in MODULES}
+    too_long = sorted(f"{n} ({sizes[n]} lines)" for n in sizes if sizes[n] > MAX_MODULE_LINES and n not in LONG_MODULES)
+    assert not too_long, (f"modules over {MAX_MODULE_LINES} lines: split them by concern, or list them in "
+                          f"LONG_MODULES with the single concern each holds: {too_long}")
+    stale = sorted(n for n in LONG_MODULES if n not in sizes or sizes[n] <= MAX_MODULE_LINES)
+    assert not stale, f"LONG_MODULES lists modules that are gone or no longer over {MAX_MODULE_LINES} lines: {stale}"
+    assert all(len(c.split()) >= 5 for c in LONG_MODULES.values())
