@@ -29,7 +29,7 @@ import pytest
 
 from swath_fe.analysis import AnalysisSettings, analyse
 from swath_fe.geometry import Hull
-from swath_fe.loadcases import TargetMesh, build_load_cases, regular_cases
+from swath_fe.loadcases import TargetMesh, build_load_cases, quadrature, regular_cases
 from swath_fe.loadcases.contour_search import far_points
 from swath_fe.loadcases.quadrature import face_quadrature, large_face_moment_forces, refined_quadrature
 from swath_fe.loadcases.section_data import frequency_data
@@ -167,7 +167,8 @@ def test_slivers_give_the_fine_meshs_pre_balance_residual(mapped):
 def test_without_the_refinement_the_slivers_moment_is_wrong(analysis, cases, mapped, monkeypatch):
     """The control: one pressure per sliver at its three (c + v)/2 points, no nodal moment
     forces; the moment residual then differs from the fine mesh's by far more than 1 %."""
-    monkeypatch.setattr(mp, "LARGE_FACE_SECTIONS", 10**9)
+    # the rule lives with the quadrature (large_face_divisions reads it there)
+    monkeypatch.setattr(quadrature, "LARGE_FACE_SECTIONS", 10**9)
     coarse = build_load_cases(analysis, target(SLIVER_XS), cases)
     assert "large_faces" not in coarse.metadata
     worst = 0.0
