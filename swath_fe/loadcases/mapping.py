@@ -124,8 +124,8 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         the balance.
     include_static : bool
         Add the static buoyancy pressure ``-rho g z`` on wetted faces and the static
-        weight ``m_j (0, 0, -g)`` of the nodal masses (default off, see the module
-        docstring).
+        weight ``m_j (0, 0, -g)`` of the nodal masses (default off, see
+        :mod:`swath_fe.loadcases.inertia`).
     fix_normals : bool
     metadata : dict, optional
         Merged into the set's metadata.

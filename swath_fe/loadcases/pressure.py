@@ -170,8 +170,8 @@ def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str 
     points : (n, 3) float, m
         Points on the wetted hull surface (body axes).
     normals : (n, 3) float, optional
-        Outward normals at the points (used to pick the contour face, see the module
-        docstring).
+        Outward normals at the points (used to pick the contour face, see
+        :mod:`swath_fe.loadcases.contour_search`).
     omega : (n_omega,) float, rad/s, optional
         Default: the analysis grid; other frequencies are re-solved exactly.
     model : {'strip', '2d', '3d'}
