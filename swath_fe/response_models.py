@@ -49,8 +49,12 @@ class ModelResponse:
     on_grid : bool
         Every frequency was one of the model's own (no new solution).
     raw : FrequencyResponse or Response3D
-        The backend's own answer (section solutions or 3D panel pressures), for
-        the pressure mapping.
+        The backend's own answer.
+    solution : StripSolution or HydroResult
+        The pressures the motions and loads come from, for the pressure mapping:
+        the stations' section solutions (:attr:`ResponseModel.pressure_kind`
+        ``'sections'``) or the 3D panel solution with its viscous roll pressure
+        (``'panels'``).
     """
 
     omega: np.ndarray
@@ -58,6 +62,7 @@ class ModelResponse:
     loads: object
     on_grid: bool
     raw: object
+    solution: object = None
 
 
 class ResponseModel:
@@ -79,10 +84,16 @@ class ResponseModel:
     grid_is_window : bool
         The grid covers only a window of the wave spectrum (the 3D model's few
         frequencies): a statistic records the wave energy outside it.
+    pressure_kind : {'sections', 'panels'}
+        The form of :attr:`ModelResponse.solution`: 2D section solutions at
+        stations (pressures between them come from the contours, and more
+        sections can be cut where a target lies between) or panels covering
+        the whole wetted hull.
     """
 
     name: str = ""
     grid_is_window: bool = False
+    pressure_kind: str = "sections"
 
     def __init__(self, analysis):
         self.analysis = analysis
@@ -198,7 +209,7 @@ class StripModel(ResponseModel):
 
     def at(self, omega) -> ModelResponse:
         r = self.analysis.at(omega, model=self.name)
-        return ModelResponse(r.omega, r.motions, r.loads, r.on_grid, r)
+        return ModelResponse(r.omega, r.motions, r.loads, r.on_grid, r, r.strips)
 
     def band_mask(self, omega) -> np.ndarray:
         # the bands of every station's gap resonances (a station's pole in the
@@ -234,6 +245,7 @@ class Model3D(ResponseModel):
 
     name = "3d"
     grid_is_window = True
+    pressure_kind = "panels"
 
     def __init__(self, analysis, analysis_3d):
         super().__init__(analysis)
@@ -266,7 +278,7 @@ class Model3D(ResponseModel):
 
     def at(self, omega) -> ModelResponse:
         r = self.analysis_3d.at(omega)
-        return ModelResponse(r.omega, r.motions, r.loads, r.on_grid, r)
+        return ModelResponse(r.omega, r.motions, r.loads, r.on_grid, r, r.pressure_hydro)
 
     def sea_state_model(self, spectrum):
         # the 3D roll damping is the regular-wave linearisation on the 3D grid

@@ -81,9 +81,28 @@ def residual_causes(pre: dict, fp: np.ndarray, arm: np.ndarray, far_faces: np.nd
             "large_faces": part(large, large_moment)}
 
 
-def warn_pre_balance(cases, sections: dict, large_info: dict | None, model: str) -> None:
+def _far_sections(fp: dict, sections: dict) -> str:
+    return (f"far points: {fp['n_faces']} faces off the station contours carry "
+            f"{100 * fp['force_relative']:.1f}% of the force and {100 * fp['moment_relative']:.1f}% of the "
+            f"moment ({len(sections.get('x', []))} extra mapping sections give their pressure, but the "
+            "motions were solved at the stations only: raise [stations] n so that stations reach the "
+            "hull's ends)")
+
+
+def _far_panels(fp: dict, sections: dict) -> str:
+    return (f"far points: {fp['n_faces']} faces off the 3D panels carry {100 * fp['force_relative']:.1f}% "
+            f"of the force and {100 * fp['moment_relative']:.1f}% of the moment (refine the 3D panel mesh "
+            "there, or check the FE mesh's units and position)")
+
+
+#: What a user can do about far points, per kind of pressure source ('sections', 'panels').
+FAR_POINT_ADVICE = {"sections": _far_sections, "panels": _far_panels}
+
+
+def warn_pre_balance(cases, sections: dict, large_info: dict | None, kind: str) -> None:
     """One warning for the case with the largest pre-balance residual above PRE_BALANCE_WARN,
-    naming its causes and what the user can do.  A residual that is surge and the usual
+    naming its causes and what the user can do (``kind``: the pressure source's,
+    'sections' or 'panels', see :data:`FAR_POINT_ADVICE`).  A residual that is surge and the usual
     strip-theory remainder (far points and large faces absent, the force residual out of
     x below PRE_BALANCE_WARN) is only logged at INFO level: nothing in the mesh can fix it."""
     worst = None
@@ -104,16 +123,8 @@ def warn_pre_balance(cases, sections: dict, large_info: dict | None, model: str)
     parts = [f"surge {100 * pre['surge_relative']:.1f}% of the force (strip theory has no surge: the balance "
              "turns it into a surge acceleration; model='3d' solves surge)"]
     fp = causes.get("far_points")
-    if fp and fp["n_faces"] and model == "3d":
-        parts.append(f"far points: {fp['n_faces']} faces off the 3D panels carry {100 * fp['force_relative']:.1f}% "
-                     f"of the force and {100 * fp['moment_relative']:.1f}% of the moment (refine the 3D panel mesh "
-                     "there, or check the FE mesh's units and position)")
-    elif fp and fp["n_faces"]:
-        parts.append(f"far points: {fp['n_faces']} faces off the station contours carry "
-                     f"{100 * fp['force_relative']:.1f}% of the force and {100 * fp['moment_relative']:.1f}% of the "
-                     f"moment ({len(sections.get('x', []))} extra mapping sections give their pressure, but the "
-                     "motions were solved at the stations only: raise [stations] n so that stations reach the "
-                     "hull's ends)")
+    if fp and fp["n_faces"]:
+        parts.append(FAR_POINT_ADVICE[kind](fp, sections))
     lf = causes.get("large_faces")
     if lf and lf["n_faces"]:
         parts.append(f"large faces: {lf['n_faces']} faces longer than the station spacing carry "

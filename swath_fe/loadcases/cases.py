@@ -223,12 +223,10 @@ LOAD_CASE_MODELS = MODEL_NAMES
 
 
 def check_load_case_model(model: str, analysis_3d=None) -> str:
-    """``model`` if it is one of :data:`LOAD_CASE_MODELS` (``'3d'`` with a 3D
-    analysis given), else ValueError."""
-    if model not in LOAD_CASE_MODELS:
-        raise ValueError(f"model must be one of {LOAD_CASE_MODELS}, got {model!r}")
-    if model == "3d" and analysis_3d is None:
-        response_model(None, model)  # raises, saying how to get a 3D analysis
+    """``model`` if it is one of :data:`LOAD_CASE_MODELS` and its analysis is given
+    (``'3d'`` needs ``analysis_3d``), else the ValueError of
+    :func:`swath_fe.response_models.response_model`."""
+    response_model(None, model, analysis_3d)
     return model
 
 

@@ -12,7 +12,8 @@ floating hull and an FE user usually has them in a separate still-water case);
 :func:`swath_fe.loadcases.mapping.build_load_cases` adds both with
 ``include_static=True``.
 
-The masses are the analysis' mass model as point masses (:func:`hydro_mass_points`) or
+The masses are the analysis' mass model as point masses
+(:meth:`swath_fe.response_models.ResponseModel.mass_points`) or
 the target's own (:func:`mesh_nodal_masses`).
 
 Imports: numpy, :mod:`.section_data` and :mod:`.container`.
@@ -74,20 +75,6 @@ def inertia_loads(analysis, node_points, node_masses, *, omega=None, model: str 
     if not np.all(np.isfinite(m)) or np.any(m < 0):
         raise ValueError("node_masses must be finite and >= 0 kg")
     return inertia_forces(frequency_data(analysis, omega, model=model, analysis_3d=analysis_3d), pts, m)
-
-
-def hydro_mass_points(analysis) -> tuple[np.ndarray, np.ndarray]:
-    """The analysis' mass model as point masses: (n, 3) positions and (n,) kg.
-
-    Each station's :meth:`SectionMass.elements` (kg/m) times its strip width, at the
-    station's x.  Their sum is ``analysis.mass.total_mass``.
-    """
-    pts, ms = [], []
-    for sm, x, dx in zip(analysis.mass.sections, analysis.mass.x, analysis.mass.dx):
-        y, z, m = sm.elements()
-        pts.append(np.column_stack([np.full_like(y, x), y, z]))
-        ms.append(m * dx)
-    return np.vstack(pts), np.concatenate(ms)
 
 
 def mesh_nodal_masses(mesh: TargetMesh) -> tuple[np.ndarray, str]:

@@ -28,19 +28,20 @@ siblings (one way: none of them imports this module).
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
 from typing import Any, Sequence
 
 import numpy as np
 
 from swath_fe.hydro3d.fe_pressure import MAPPING_RULE_3D
 
-from ..response_models import roll_damping_note
+from ..response_models import response_model
 from .balance import balance_acceleration, pre_balance, residual_causes, warn_pre_balance
-from .cases import as_case_list, check_load_case_model
+from .cases import as_case_list
 from .container import LoadCase, LoadCaseSet, TargetMesh
 from .contour_search import DISTANCE_WARN_FRACTION, far_points
 from .distribution import distribute_points, nodal_pressures
-from .inertia import hydro_mass_points, inertia_forces, mesh_nodal_masses, rigid_displacement
+from .inertia import inertia_forces, mesh_nodal_masses, rigid_displacement
 from .mapping_sections import with_mapping_sections
 from .orientation import orient_target, wetted_skin
 from .pressure import MAPPING_RULE, pressure_at_points
@@ -71,6 +72,98 @@ def _warn_far_points(points: np.ndarray, far: np.ndarray, info: dict) -> None:
                 "load_cases.target_units, hull.translate); otherwise the mesh leaves the hull there (appendages, "
                 "a different hull form)", int(far.sum()), 100 * DISTANCE_WARN_FRACTION, len(info.get("x", [])),
                 where)
+
+
+@dataclass(frozen=True)
+class TargetFit:
+    """The pressure source fitted to a target's quadrature points (what
+    :func:`build_load_cases` maps with).
+
+    Attributes
+    ----------
+    fd : FrequencyData (with the extra mapping sections, if any)
+    qp, qf, qw : (n_q, 3) float m, (n_q,) int, (n_q,) float m^2
+        Quadrature points, their faces and weights (refined on large faces).
+    pq : (n_omega, n_q) complex, Pa per m: the pressure at ``qp``
+    sections : dict, the ``mapping_sections`` record
+    large_info : dict or None (the large faces' rule)
+    large_div : (n_faces,) int, the refinement of each face (0: none)
+    n_coarse : int, the points of ``qp`` before the refined ones
+    r_nodes, r_shape : the refined points' nodes and shape functions (None without)
+    """
+
+    fd: Any
+    qp: np.ndarray
+    qf: np.ndarray
+    qw: np.ndarray
+    pq: np.ndarray
+    sections: dict
+    large_info: dict | None
+    large_div: np.ndarray
+    n_coarse: int = 0
+    r_nodes: Any = None
+    r_shape: Any = None
+
+
+def _fit_sections(analysis, fd, mesh, skin, qp, qf, qw, pq, far) -> TargetFit:
+    """Section pressures: extra sections where points lie far from the stations, and a
+    refined rule on faces longer than the local section spacing (their pressure varies
+    along them); new points far from the contours get sections of their own."""
+    normals = mesh.face_normals
+    n_coarse, r_nodes, r_shape, large_info = 0, None, None, None
+    fd_mapped, extra_sections = with_mapping_sections(analysis, fd, qp, normals[qf], far=far)
+    large_div = large_face_divisions(mesh, fd_mapped.x, faces=skin)
+    if large_div.any():
+        keep = large_div[qf] == 0
+        rp, rfc, rw, r_nodes, r_shape = refined_quadrature(mesh, large_div)
+        n_coarse = int(keep.sum())
+        qp, qf, qw = np.vstack([qp[keep], rp]), np.concatenate([qf[keep], rfc]), np.concatenate([qw[keep], rw])
+        far_r = far_points(fd_mapped, qp, normals[qf])
+        if far_r.any():
+            fd_mapped, more = with_mapping_sections(analysis, fd_mapped, qp, normals[qf], far=far_r)
+            extra_sections["x"] = sorted(extra_sections["x"] + more["x"])
+            extra_sections["far_after"] = more["far_after"]
+        else:
+            extra_sections["far_after"] = 0
+        large_info = {"n_faces": int((large_div > 0).sum()), "n_points": int(rp.shape[0]),
+                      "divisions_max": int(large_div.max()),
+                      "rule": f"faces whose x extent holds >= {LARGE_FACE_SECTIONS} section positions: centroid "
+                              "rule on n x n sub-triangles, n = 2 per section interval spanned "
+                              f"(at most {LARGE_FACE_MAX_DIVISIONS})"}
+    if fd_mapped is not fd or far.any() or large_div.any():
+        pq, far_left = pressure_at_points(fd_mapped, qp, normals[qf], return_far=True)
+        _warn_far_points(qp, far_left, extra_sections)
+    return TargetFit(fd_mapped, qp, qf, qw, pq, extra_sections, large_info, large_div, n_coarse, r_nodes, r_shape)
+
+
+def _fit_panels(analysis, fd, mesh, skin, qp, qf, qw, pq, far) -> TargetFit:
+    """Panel pressures: the 3D panels cover the whole wetted hull, so no sections are
+    added; points far from their panel are only counted and reported."""
+    if far.any():
+        LOG.warning("%d of %d target points lie farther than three panel sizes from their 3D panel",
+                    int(far.sum()), far.size)
+    return TargetFit(fd, qp, qf, qw, pq, {"x": [], "far_before": int(far.sum()), "far_after": int(far.sum())}, None,
+                     np.zeros(mesh.n_faces, dtype=np.int64))
+
+
+def _describe_sections(meta, rm, fd, far) -> None:
+    """Nothing to add: the base metadata describes the section mapping."""
+
+
+def _describe_panels(meta, rm, fd, far) -> None:
+    h3 = fd.hydro3d
+    meta["backend"] = str(h3.backend)
+    meta["pressure_mapping"] = MAPPING_RULE_3D
+    meta["inputs"]["n_panels_3d"] = int(h3.panels.n)
+    meta["inputs"]["mass_model"] = "the strip analysis' mass elements (the 3D motions are solved with them)"
+    meta.update(rm.provenance())
+    meta["far_points"] = {"n": int(far.sum()), "n_points": int(far.size),
+                          "rule": "wet points farther than three panel sizes from the centre of their panel"}
+
+
+#: How each FrequencyData kind is fitted to a target and described in the metadata.
+_FIT_TO_TARGET = {"sections": _fit_sections, "panels": _fit_panels}
+_DESCRIBE = {"sections": _describe_sections, "panels": _describe_panels}
 
 
 def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip", masses: Any = "hydro",
@@ -147,7 +240,8 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
         frequencies.  With ``nodal=True``: ``(LoadCaseSet, {case name: (n_nodes,)
         nodal pressure})``.
     """
-    check_load_case_model(model, analysis_3d)
+    rm = response_model(analysis, model, analysis_3d)
+    analysis, model = rm.analysis, rm.name
     wave_cases = as_case_list(cases)
     if not isinstance(target, TargetMesh):
         raise TypeError(f"target must be a TargetMesh, got {type(target).__name__}")
@@ -155,12 +249,11 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     skin, skin_rule = wetted_skin(target, wetted)
     mesh, flipped, orient_info = orient_target(analysis, target, fix_normals, skin=skin)
     omegas = np.unique(np.array([c.omega for c in wave_cases]))
-    fd = frequency_data(analysis, omegas, model=model, analysis_3d=analysis_3d)
+    fd = frequency_data(rm, omegas)
     rho, g = fd.rho, fd.g
 
     # -- pressures: on the skin's quadrature points below the waterline -------------------
     qp, qf, qw = face_quadrature(mesh)
-    large_info = None
     on_skin = skin[qf]
     qp, qf, qw = qp[on_skin], qf[on_skin], qw[on_skin]
     normals = mesh.face_normals
@@ -171,39 +264,10 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     # in the strip model's motions (a cause of pre-balance residual, see residual_causes)
     far_faces = np.zeros(mesh.n_faces, dtype=bool)
     far_faces[qf[far]] = True
-    large_div = np.zeros(mesh.n_faces, dtype=np.int64)
-    if model == "3d":
-        # the 3D panels cover the whole wetted hull: no sections to add
-        extra_sections = {"x": [], "far_before": int(far.sum()), "far_after": int(far.sum())}
-        if far.any():
-            LOG.warning("%d of %d target points lie farther than three panel sizes from their 3D panel",
-                        int(far.sum()), far.size)
-    else:
-        fd_mapped, extra_sections = with_mapping_sections(analysis, fd, qp, normals[qf], far=far)
-        # Faces longer than the local section spacing get a refined rule (their pressure
-        # varies along them); new points far from the contours get sections of their own.
-        large_div = large_face_divisions(mesh, fd_mapped.x, faces=skin)
-        if large_div.any():
-            keep = large_div[qf] == 0
-            rp, rfc, rw, r_nodes, r_shape = refined_quadrature(mesh, large_div)
-            n_coarse = int(keep.sum())
-            qp, qf, qw = np.vstack([qp[keep], rp]), np.concatenate([qf[keep], rfc]), np.concatenate([qw[keep], rw])
-            far_r = far_points(fd_mapped, qp, normals[qf])
-            if far_r.any():
-                fd_mapped, more = with_mapping_sections(analysis, fd_mapped, qp, normals[qf], far=far_r)
-                extra_sections["x"] = sorted(extra_sections["x"] + more["x"])
-                extra_sections["far_after"] = more["far_after"]
-            else:
-                extra_sections["far_after"] = 0
-            large_info = {"n_faces": int((large_div > 0).sum()), "n_points": int(rp.shape[0]),
-                          "divisions_max": int(large_div.max()),
-                          "rule": f"faces whose x extent holds >= {LARGE_FACE_SECTIONS} section positions: centroid "
-                                  "rule on n x n sub-triangles, n = 2 per section interval spanned "
-                                  f"(at most {LARGE_FACE_MAX_DIVISIONS})"}
-        if fd_mapped is not fd or far.any() or large_div.any():
-            pq, far_left = pressure_at_points(fd_mapped, qp, normals[qf], return_far=True)
-            _warn_far_points(qp, far_left, extra_sections)
-        fd = fd_mapped
+    fit = _FIT_TO_TARGET[fd.kind](analysis, fd, mesh, skin, qp, qf, qw, pq, far)
+    fd, qp, qf, qw, pq = fit.fd, fit.qp, fit.qf, fit.qw, fit.pq
+    extra_sections, large_info, large_div = fit.sections, fit.large_info, fit.large_div
+    n_coarse, r_nodes, r_shape = fit.n_coarse, fit.r_nodes, fit.r_shape
     pq = np.where(qp[:, 2][None, :] <= 0.0, pq, 0.0)
     pf = np.zeros((omegas.size, mesh.n_faces), dtype=complex)
     for iw in range(omegas.size):
@@ -221,7 +285,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     # -- masses and inertia --------------------------------------------------------------
     mass_info: dict[str, Any] = {}
     if isinstance(masses, str) and masses == "hydro":
-        mp, mm = hydro_mass_points(analysis if model != "3d" else analysis_3d)
+        mp, mm = rm.mass_points()
         W, err = distribute_points(mp, mesh.points)
         node_m = W.T @ mm
         fi_pts = inertia_forces(fd, mp, mm)  # (n_w, n_p, 3)
@@ -315,7 +379,7 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
             "include_static": bool(include_static),
             "reference_point": ref.tolist(),
             "motions": {k: {"re": float(fd.rao[iw, j].real), "im": float(fd.rao[iw, j].imag)}
-                        for j, k in enumerate(modes) if model != "2d" or j < 3},
+                        for j, k in enumerate(modes) if k in rm.motions.modes},
             "frequency_source": "re-solved" if fd.resolved else "analysis grid",
         })
         out_cases.append(LoadCase(name=wc.name, definition=definition, face_pressure=p, nodal_force=F,
@@ -346,20 +410,12 @@ def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip
     }
     if large_info is not None:
         meta["large_faces"] = large_info
-    if model == "3d":
-        h3 = fd.hydro3d
-        meta["backend"] = str(h3.backend)
-        meta["pressure_mapping"] = MAPPING_RULE_3D
-        meta["inputs"]["n_panels_3d"] = int(h3.panels.n)
-        meta["inputs"]["mass_model"] = "the strip analysis' mass elements (the 3D motions are solved with them)"
-        meta["roll_damping"] = roll_damping_note(analysis_3d)
-        meta["far_points"] = {"n": int(far.sum()), "n_points": int(far.size),
-                              "rule": "wet points farther than three panel sizes from the centre of their panel"}
+    _DESCRIBE[fd.kind](meta, rm, fd, far)
     if metadata:
         meta.update(metadata)
     case_set = LoadCaseSet(mesh=mesh, cases=tuple(out_cases), metadata=meta, reference_point=ref,
                            omega=omegas, face_pressure_complex=pf)
-    warn_pre_balance(out_cases, extra_sections, large_info, model)
+    warn_pre_balance(out_cases, extra_sections, large_info, fd.kind)
     for c in case_set.cases:
         eq = c.equilibrium
         pr = float(np.linalg.norm(eq.pressure_force))

@@ -88,9 +88,14 @@ def pressure_at_points(fd: FrequencyData, points: np.ndarray, normals: np.ndarra
     :func:`~swath_fe.loadcases.contour_search.far_points`), and do not warn about them: the caller adds mapping sections
     there first.
     """
-    if fd.hydro3d is not None:
-        return _pressure_3d(fd, points, normals, components=components, max_distance=max_distance,
-                            return_far=return_far)
+    return _EVALUATORS[fd.kind](fd, points, normals, components=components, max_distance=max_distance,
+                                return_far=return_far)
+
+
+def _pressure_sections(fd: FrequencyData, points: np.ndarray, normals: np.ndarray | None, *, components: bool,
+                       max_distance: float | None, return_far: bool):
+    """The strip models' :func:`pressure_at_points`: the stations' section solutions
+    interpolated onto the points (see the module docstring)."""
     nw = fd.omega.size
     npt = points.shape[0]
     K = fd.omega**2 / fd.g
@@ -158,6 +163,10 @@ def pressure_at_points(fd: FrequencyData, points: np.ndarray, normals: np.ndarra
     else:
         out = total
     return (out, far_mask) if return_far else out
+
+
+#: The pressure evaluation of each FrequencyData kind.
+_EVALUATORS = {"sections": _pressure_sections, "panels": _pressure_3d}
 
 
 def pressure_transfer(analysis, points, normals=None, *, omega=None, model: str = "strip",

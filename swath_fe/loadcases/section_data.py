@@ -9,7 +9,7 @@ mass model (no interpolation in frequency).  With ``model='3d'`` it carries the 
 backend's panel solution and motions instead
 (:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`).
 
-Imports: numpy, :func:`swath_fe.analysis.check_model` and :mod:`.cases` (public names).
+Imports: numpy and :mod:`swath_fe.response_models` (every model through one interface).
 """
 
 from __future__ import annotations
@@ -19,9 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from swath_fe.analysis import check_model
-
-from .cases import check_load_case_model
+from swath_fe.response_models import response_model
 
 
 @dataclass(frozen=True)
@@ -50,6 +48,8 @@ class FrequencyData:
         '3d': the 3D panel solution at ``omega`` whose pressures the motions
         and cut loads come from (with the viscous roll pressure when the roll
         is damped).
+    kind : {'sections', 'panels'}
+        Which of the two the pressures are (:attr:`~swath_fe.response_models.ResponseModel.pressure_kind`).
     """
 
     omega: np.ndarray
@@ -62,6 +62,7 @@ class FrequencyData:
     rho: float
     g: float
     hydro3d: Any = None
+    kind: str = "sections"
 
 
 def _shared_sols(solutions) -> tuple:
@@ -77,36 +78,37 @@ def frequency_data(analysis, omega=None, *, model: str = "strip", with_loads: bo
                    analysis_3d=None) -> FrequencyData:
     """Section pressures, motions (and cut loads) of ``analysis`` at ``omega``.
 
-    ``omega`` None means the analysis grid.  The answer is the analysis' own
-    (:meth:`swath_fe.analysis.Analysis.at`, cached): on the grid the stored
-    solutions, anywhere else the stations solved exactly (see the module docstring).
-    With ``model='3d'``: the 3D analysis' answer
-    (:meth:`swath_fe.hydro3d.analysis3d.Analysis3D.at`; ``omega`` None means
-    its grid), its panel solution in ``hydro3d``.
+    ``omega`` None means the model's grid.  The answer is the model's own
+    (:meth:`swath_fe.response_models.ResponseModel.at`, cached): on the grid the
+    stored solutions, anywhere else solved exactly (see the module docstring).
+    The model's :attr:`~swath_fe.response_models.ResponseModel.pressure_kind`
+    decides the form: section solutions at the stations (``x``, ``solutions``)
+    or the 3D panel solution (``hydro3d``).
+
+    Parameters
+    ----------
+    analysis : Analysis or ResponseModel
+    model, analysis_3d : see :func:`swath_fe.response_models.response_model`
     """
-    check_load_case_model(model, analysis_3d)
-    if model == "3d":
-        w = np.asarray(analysis_3d.omega, dtype=float).copy() if omega is None else omega
-        r = analysis_3d.at(w)
-        return FrequencyData(r.omega, model, np.zeros(0), (), np.asarray(r.motions.rao, dtype=complex),
-                             r.loads if with_loads else None, not r.on_grid, float(r.hydro.rho), float(r.hydro.g),
-                             hydro3d=r.pressure_hydro)
-    check_model(model)
-    st = analysis.settings
-    w = np.asarray(analysis.omega, dtype=float).copy() if omega is None else omega
-    r = analysis.at(w, model=model)
-    return FrequencyData(r.omega, model, np.asarray(analysis.strips.x, dtype=float), _shared_sols(r.strips.solutions),
-                         _rao5(r.motions.rao, model), r.loads if with_loads else None, not r.on_grid,
-                         float(st.rho), float(st.g))
+    rm = response_model(analysis, model, analysis_3d)
+    w = rm.omega.copy() if omega is None else omega
+    r = rm.at(w)
+    return _BUILDERS[rm.pressure_kind](rm, r, r.loads if with_loads else None)
 
 
-def _rao5(rao: np.ndarray, model: str) -> np.ndarray:
-    rao = np.asarray(rao, dtype=complex)
-    if model == "strip":
-        return rao
-    out = np.zeros((rao.shape[0], 5), dtype=complex)
-    out[:, :3] = rao
-    return out
+def _of_sections(rm, r, loads) -> FrequencyData:
+    return FrequencyData(r.omega, rm.name, np.asarray(rm.analysis.strips.x, dtype=float),
+                         _shared_sols(r.solution.solutions), rm.rao5(r.motions.rao), loads, not r.on_grid, rm.rho,
+                         rm.g, kind="sections")
+
+
+def _of_panels(rm, r, loads) -> FrequencyData:
+    return FrequencyData(r.omega, rm.name, np.zeros(0), (), rm.rao5(r.motions.rao), loads, not r.on_grid, rm.rho,
+                         rm.g, hydro3d=r.solution, kind="panels")
+
+
+#: FrequencyData of each pressure_kind of a ResponseModel.
+_BUILDERS = {"sections": _of_sections, "panels": _of_panels}
 
 
 def as_points(points, what="points") -> np.ndarray:
