@@ -277,6 +277,9 @@ def cmd_plugins(args) -> int:
     width = max([len(n) for n in exporters] + [4])
     for name, cls in sorted(exporters.items()):
         print(f"{name:<{width}}  {' '.join(cls.extensions):<12}  {cls.description}")
+        for opt in cls.config_options:  # what [output.<name>] accepts
+            allowed = " | ".join(map(repr, opt.choices)) if opt.choices else "/".join(t.__name__ for t in opt.types)
+            print(f"{'':<{width}}  [output.{name}] {opt.name} = {allowed} (default {opt.default!r}): {opt.description}")
     for name, fail in sorted(plugin_failures().items()):
         print(f"{name:<{width}}  (failed to load {fail.value}: {fail.reason})")
     return EXIT_OK

@@ -63,7 +63,7 @@ LOG = logging.getLogger(__name__)
 __all__ = ["SCHEMA_PATH", "Config", "load_config", "config_schema", "validate_data", "key_path",
            "check_value", "export_basename", "place_hull", "hull_from_table", "SETTING_KEYS",
            "tables_with_defaults", "settings_from_tables", "mass_from_table", "roll_damping_from_table",
-           "long_term_climate_from_table", "rules_from_table"]
+           "long_term_climate_from_table", "rules_from_table", "exporter_options"]
 
 #: The configuration schema (JSON Schema draft 2020-12).
 SCHEMA_PATH = schema_path("config.schema.json")
@@ -403,6 +403,9 @@ def load_config(path, *, check_plugins: bool = True) -> Config:
         raise ValueError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path}: invalid TOML: {exc}") from None
+    # the [output.<format>] tables the file itself has (the schema's defaults add empty ones)
+    written_tables = {k for k, v in (data.get("output") or {}).items() if isinstance(v, dict)} \
+        if isinstance(data.get("output"), dict) else set()
     data = validate_data(data, source=str(path))
     hull_file = (path.parent / data["hull"]["file"]).resolve()
     if not hull_file.is_file():
@@ -416,6 +419,7 @@ def load_config(path, *, check_plugins: bool = True) -> Config:
     _check_long_term(data, path)
     if check_plugins:
         _check_formats(data, str(path))
+        _check_exporter_tables(data, str(path), written=written_tables)
     return Config(path=path, data=data, hull_file=hull_file, sha256=hashlib.sha256(raw).hexdigest())
 
 
@@ -668,6 +672,14 @@ def _describe(err, data, root) -> str:
         return "; ".join(
             f"{key_path(parts + [k])} = {_show(value[k])} is not allowed for spectrum {spec!r}" for k in bad
         ) or f"{where}: {err.message}"
+    if v == "type" and parts and list(err.schema_path)[-2:] == ["additionalProperties", "type"]:
+        # a key that is not declared, in a table that takes further tables (output's
+        # [output.<format>] option tables): an unknown key, not a wrong type
+        allowed = sorted(_subschema(root, parts[:-1]).get("properties", {}))
+        hint = difflib.get_close_matches(str(parts[-1]), allowed, n=1)
+        return (f"unknown key {where} = {_show(value)}"
+                + (f" (did you mean {key_path(parts[:-1] + [hint[0]])}?)" if hint else
+                   f"; [{key_path(parts[:-1])}] accepts {', '.join(allowed)} and tables of exporter options"))
     if v == "type":
         want = err.validator_value
         want = " or ".join(want) if isinstance(want, list) else want
@@ -765,6 +777,37 @@ def _check_formats(data: dict, source: str) -> None:
                 f"{source}: output.formats[{i}] = {name!r}: no such exporter; installed: "
                 f"{', '.join(sorted(installed)) or '(none)'}"
             )
+
+
+def _check_exporter_tables(data: dict, source: str, *, written=()) -> None:
+    """Every ``[output.<format>]`` table names an installed exporter, requested in
+    ``output.formats`` (if the file has the table), with keys and values that exporter
+    declares (:func:`swath_fe.exporters.check_config_options`)."""
+    from swath_fe.exporters import check_config_options, list_exporters
+
+    out = data["output"]
+    installed = list_exporters()
+    for fmt, table in out.items():
+        if fmt == "formats":
+            continue
+        if fmt not in installed:
+            raise ValueError(f"{source}: output.{fmt} = {table!r}: no exporter named {fmt!r} for these options; installed: "
+                             f"{', '.join(sorted(installed)) or '(none)'}")
+        if fmt in written and fmt not in out["formats"]:
+            raise ValueError(f"{source}: output.{fmt} = {table!r}: options of an exporter that output.formats = "
+                             f"{out['formats']!r} does not request; add {fmt!r} to output.formats or remove the table")
+        check_config_options(fmt, table, source=source)
+
+
+def exporter_options(config: "Config") -> dict[str, dict]:
+    """The exporter options of a config: ``{format: {option: value}}`` for every format
+    of ``output.formats`` with a non-empty ``[output.<format>]`` table (checked again
+    against the exporter's declaration), for :func:`swath_fe.exporters.export`."""
+    from swath_fe.exporters import check_config_options
+
+    out = config.data.get("output", {})
+    return {fmt: check_config_options(fmt, out[fmt], source=str(config.path))
+            for fmt in out.get("formats", ["hdf5"]) if isinstance(out.get(fmt), Mapping) and out[fmt]}
 
 
 # --------------------------------------------------------------------------

@@ -101,6 +101,10 @@ class Exporter(abc.ABC):
     name: ClassVar[str]
     extensions: ClassVar[tuple[str, ...]]
     description: ClassVar[str]
+    #: The options a user may set in the config's ``[output.<name>]`` table
+    #: (:class:`ExporterOption`); empty: the exporter takes none from the config.
+    #: Checked by :func:`check_config_options`, passed to :meth:`export` as keywords.
+    config_options: ClassVar[tuple["ExporterOption", ...]] = ()
 
     @abc.abstractmethod
     def export(self, case_set: LoadCaseSet, out_dir: Path, *, basename: str, **options: Any) -> list[Path]:
@@ -126,6 +130,85 @@ class Exporter(abc.ABC):
         list of pathlib.Path
             Files written, in a stable order.
         """
+
+
+@dataclass(frozen=True)
+class ExporterOption:
+    """One option of an exporter that the config may set, in ``[output.<format>]``.
+
+    An exporter declares them in :attr:`Exporter.config_options`; a third-party
+    plugin declares its own the same way.  ``swath-fe validate`` refuses a key the
+    exporter does not declare and a value outside ``choices`` or of another type,
+    before any analysis runs (:func:`check_config_options`).
+
+    Attributes
+    ----------
+    name : str
+        The key, also the keyword of :meth:`Exporter.export`.
+    description : str
+        One sentence for listings and the manual.
+    choices : tuple, optional
+        The allowed values (None: any value of ``types``).
+    types : tuple of type
+        Accepted Python types of the TOML value (default ``(str,)``).
+    default : object
+        The value the exporter uses when the key is not given (for listings).
+    """
+
+    name: str
+    description: str
+    choices: tuple[Any, ...] | None = None
+    types: tuple[type, ...] = (str,)
+    default: Any = None
+
+    def check(self, value: Any, *, where: str) -> Any:
+        """Return ``value`` if allowed, else raise ``ValueError`` naming ``where`` and the value."""
+        # bool is an int in Python; a TOML true must not pass as a number
+        if not isinstance(value, self.types) or (isinstance(value, bool) and bool not in self.types):
+            names = " or ".join(t.__name__ for t in self.types)
+            raise ValueError(f"{where} = {value!r}: expected {names}, got {type(value).__name__}")
+        if self.choices is not None and value not in self.choices:
+            raise ValueError(f"{where} = {value!r}: must be one of {', '.join(map(repr, self.choices))}")
+        return value
+
+
+def check_config_options(fmt: str, table: Mapping[str, Any], *, source: str = "config") -> dict[str, Any]:
+    """Check the config's ``[output.<fmt>]`` table against the options exporter ``fmt`` declares.
+
+    Parameters
+    ----------
+    fmt : str
+        An installed exporter's name (:func:`get_exporter`).
+    table : mapping
+        The table's keys and values, as read from TOML.
+    source : str
+        The config file, for messages.
+
+    Returns
+    -------
+    dict
+        The options, to pass to :func:`export` as ``options={fmt: ...}``.
+
+    Raises
+    ------
+    ValueError
+        ``"<source>: output.<fmt>.<key> = <value>: <problem>"`` for a key the exporter
+        does not declare (listing the ones it does) or a value it does not accept.
+    """
+    cls = get_exporter(fmt)
+    declared = {o.name: o for o in cls.config_options}
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        where = f"output.{fmt}.{key}"
+        if key not in declared:
+            takes = (f"it takes {', '.join(sorted(declared))}" if declared
+                     else "it takes no options from the config")
+            raise ValueError(f"{source}: {where} = {value!r}: exporter {fmt!r} has no option {key!r}; {takes}")
+        try:
+            out[key] = declared[key].check(value, where=where)
+        except ValueError as exc:
+            raise ValueError(f"{source}: {exc}") from None
+    return out
 
 
 @dataclass(frozen=True)
@@ -438,8 +521,10 @@ __all__ = [
     "ExportError",
     "ExportReport",
     "Exporter",
+    "ExporterOption",
     "PluginFailure",
     "build_manifest",
+    "check_config_options",
     "export",
     "get_exporter",
     "list_exporters",

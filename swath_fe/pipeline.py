@@ -219,14 +219,18 @@ def load_case_stage(analysis, config, out_dir: Path, sea_states=(), *, target=No
         inputs["target_mesh_sha256"] = sha256_file(config.path.parent / lc["target_mesh"])
     meta["inputs"] = inputs
     case_set = dataclasses.replace(case_set, metadata=meta)
-    report = export(case_set, out_dir / "loadcases", formats=formats, basename=export_basename(config))
+    from swath_fe.config import exporter_options
+
+    report = export(case_set, out_dir / "loadcases", formats=formats, basename=export_basename(config),
+                    options=exporter_options(config))
     residuals = tuple({"case": c.name, **c.equilibrium.to_dict(), "balanced": bool(c.definition["balance"]["applied"]),
                        "pre_balance": dict(c.definition["balance"]["pre_balance"])} for c in case_set.cases)
     spectral_manifest = None
     if lc.get("spectral", False):
         spectral_manifest = spectral_case_stage(analysis, lc, target, out_dir / "loadcases" / "spectral",
                                                 formats=formats, basename=export_basename(config), model=model,
-                                                analysis_3d=analysis_3d, metadata={"inputs": inputs})
+                                                analysis_3d=analysis_3d, metadata={"inputs": inputs},
+                                                options=exporter_options(config))
     picture = (case_set.mesh, case_set.cases[0].face_pressure,
                f"design wave for {comp} at {cut}: omega {design.omega:.4g} rad/s, A {design.amplitude:.3g} m, "
                f"phase {design.phase_deg:.0f} deg" + (" (3D backend)" if model == "3d" else ""))
@@ -285,7 +289,7 @@ def long_term_summary(analysis, config, result, load_cases: LoadCaseStageResult 
 
 
 def spectral_case_stage(analysis, lc: dict, target, out_dir: Path, *, formats, basename: str, model: str = "strip",
-                        analysis_3d=None, metadata: dict | None = None) -> Path:
+                        analysis_3d=None, metadata: dict | None = None, options: dict | None = None) -> Path:
     """The spectral load cases of ``[load_cases] spectral = true``, exported to ``out_dir``.
 
     The grid is ``spectral_frequencies`` (rad/s), else ``spectral_n_frequencies``
@@ -293,7 +297,9 @@ def spectral_case_stage(analysis, lc: dict, target, out_dir: Path, *, formats, b
     range); the headings ``spectral_headings_deg``
     (:func:`swath_fe.loadcases.spectral.spectral_load_cases`).  Every format of
     ``output.formats`` writes them, with the basename ``<basename>_spectral``;
-    ``metadata`` (the inputs named relative to the config) is merged into the set's.
+    ``metadata`` (the inputs named relative to the config) is merged into the set's;
+    ``options`` are the exporters' (``{format: {option: value}}``, from
+    :func:`swath_fe.config.exporter_options`).
 
     Returns
     -------
@@ -308,7 +314,7 @@ def spectral_case_stage(analysis, lc: dict, target, out_dir: Path, *, formats, b
                              omega_range=lc.get("spectral_omega_range"),
                              headings_deg=lc.get("spectral_headings_deg", [90.0]), model=model,
                              masses=lc.get("masses", "hydro"), analysis_3d=analysis_3d, metadata=metadata)
-    return export(cs, out_dir, formats=formats, basename=f"{basename}_spectral").manifest
+    return export(cs, out_dir, formats=formats, basename=f"{basename}_spectral", options=options).manifest
 
 
 def _finite_or_none(v) -> float | None:

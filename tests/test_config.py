@@ -75,10 +75,13 @@ def test_every_key_is_documented_with_units_and_default():
             continue
         assert "units" in s, f"{where}: no units"
         assert required or "default" in s, f"{where}: optional key without a documented default"
-    # Every table closes its set of keys, except the free-form metadata tables.
+    # Every table closes its set of keys, except the free-form metadata tables and
+    # [output], whose further keys are exporter option tables [output.<format>]
+    # (checked against the exporter's declared options: tests/test_exporter_options.py).
     for name, table in root["properties"].items():
-        if table.get("type") == "object":
+        if table.get("type") == "object" and name != "output":
             assert table["additionalProperties"] is (name in ("reference", "generator")), name
+    assert root["properties"]["output"]["additionalProperties"]["type"] == "object"
     assert root["additionalProperties"] is False
 
 

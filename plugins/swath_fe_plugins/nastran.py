@@ -40,7 +40,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from swath_fe.files import atomic_path
-from swath_fe.exporters import Exporter
+from swath_fe.exporters import Exporter, ExporterOption
 from swath_fe.loadcases.container import LoadCaseSet
 
 from .fe_decks import material, plan_supports, thickness_groups
@@ -173,6 +173,10 @@ class NastranExporter(Exporter):
     name = "nastran"
     extensions = (".bdf",)
     description = "Nastran SOL 101 deck: GRID, CTRIA3/CQUAD4, PSHELL, MAT1, PLOAD4 + FORCE, one SUBCASE per case"
+    config_options = (
+        ExporterOption("pressure", "face pressure as PLOAD4 per element, or as nodal FORCE cards of the same "
+                       "resultant and moment (for MYSTRAN 18)", choices=PRESSURE_CARDS, default="pload4"),
+    )
 
     def export(self, case_set: LoadCaseSet, out_dir: Path, *, basename: str, thickness: float | None = None,
                material: Mapping[str, Any] | None = None, supports: Sequence[int] | None = None,
