@@ -164,3 +164,32 @@ def test_a_third_party_plugins_bad_option_is_refused(third_party, tmp_path, tabl
     path = write_config(tmp_path, _with_output(f"[output]\nformats = ['scaled_csv']\n[output.scaled_csv]\n{table}\n"))
     with pytest.raises(ValueError, match=re.escape(str(path)) + ": " + pattern):
         load_config(path)
+
+
+# --------------------------------------------------------------------------------------
+# the deck exporters' shared option documentation (plugins/swath_fe_plugins/fe_decks.py)
+# --------------------------------------------------------------------------------------
+def test_deck_exporters_document_the_shared_options_once():
+    """The options every FE deck exporter takes are documented by one text
+    (fe_decks.DECK_OPTIONS_DOC), put into each class docstring: each exporter's
+    docstring has it, no placeholder is left, and each documented option is a
+    keyword of its export method."""
+    import inspect
+
+    from swath_fe_plugins import fe_decks
+
+    entries = [ln.split(":")[0].strip() for ln in fe_decks.DECK_OPTIONS_DOC.splitlines() if not ln.startswith(" " * 8)]
+    assert entries == ["thickness", "material", "supports", "multi_component"]
+    for name in ("abaqus", "ansys", "code_aster", "nastran"):
+        cls = ex.get_exporter(name)
+        assert fe_decks.DECK_OPTIONS_DOC in cls.__doc__ and "{deck_options}" not in cls.__doc__, name
+        params = inspect.signature(cls.export).parameters
+        assert all(params[e].kind is inspect.Parameter.KEYWORD_ONLY for e in entries), name
+
+    class NoPlaceholder:
+        """Options
+        -------
+        """
+
+    with pytest.raises(ValueError, match="NoPlaceholder: the docstring has no '{deck_options}' line"):
+        fe_decks.document_deck_options(NoPlaceholder)

@@ -58,7 +58,8 @@ from swath_fe.files import atomic_path
 from swath_fe.loadcases.container import LoadCaseSet
 
 from .calculix import FLOAT, ids_lines, model_deck_text
-from .fe_decks import loaded_faces, material, plan_supports
+from .fe_decks import document_deck_options, loaded_faces, plan_supports
+from .fe_decks import material as material_props
 
 LOG = logging.getLogger(__name__)
 
@@ -82,21 +83,15 @@ def surface_name(element_id: int) -> str:
     return f"P{int(element_id)}"
 
 
+@document_deck_options
 class AbaqusExporter(Exporter):
     """Static Abaqus deck: ``*DSLOAD`` on element-based surfaces and ``*CLOAD``, one step per case.
 
     Options
     -------
-    thickness : float, m, optional
-        Shell thickness for every element (default: the mesh's, else 0.01 m).
-    material : dict, optional
-        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel.
+    {deck_options}
     quad_element : {'S4', 'S4R'}
         Element type of quadrilaterals (default 'S4'); triangles are S3.
-    supports : (3 k,) int, optional
-        0-based node indices of the 3-2-1 supports, three per connected component.
-    multi_component : {'support', 'refuse'}
-        Several unconnected parts: support each determinately (default) or refuse.
     offset : float
         ``*SHELL SECTION, OFFSET`` as a fraction of the thickness (default 0.5: nodes on
         the SPOS face, see the module docstring).
@@ -123,7 +118,7 @@ class AbaqusExporter(Exporter):
             raise ValueError(f"abaqus: offset must lie in [-0.5, 0.5] (fraction of the thickness), got {offset!r}")
         out_dir = Path(out_dir)
         sup = plan_supports(case_set, nodes=supports, multi_component=multi_component, exporter="abaqus")
-        mat = _material(case_set, material)
+        mat = material_props(case_set, material)
         faces = loaded_faces(case_set)
         eid = np.asarray(case_set.mesh.element_ids)
         written = []
@@ -150,9 +145,6 @@ class AbaqusExporter(Exporter):
                  sup.nodes)
         return [deck, *written]
 
-
-def _material(case_set: LoadCaseSet, overrides: Mapping[str, Any] | None) -> dict[str, float]:
-    return material(case_set, overrides)
 
 
 def _loads_text(case_set: LoadCaseSet, case: Any, faces: np.ndarray) -> str:

@@ -50,14 +50,13 @@ from swath_fe.exporters import Exporter
 from swath_fe.files import atomic_path
 from swath_fe.loadcases.container import LoadCaseSet
 
-from .fe_decks import loaded_faces, material, plan_supports, thickness_groups
+from .fe_decks import LOADED, SUPPORTS, document_deck_options, loaded_faces, plan_supports, thickness_groups
+from .fe_decks import material as material_props
 
 LOG = logging.getLogger(__name__)
 
 #: MAPDL component names: at most 32 characters, a letter first.
 COMPONENT_LEN = 32
-LOADED = "LOADED"
-SUPPORTS = "SUPPORTS"
 #: Largest number of cases (load-step files ``.s01`` .. ``.s999``).
 MAX_CASES = 999
 _DOF = ("UX", "UY", "UZ")
@@ -96,19 +95,13 @@ def _cmblock(name: str, kind: str, ids: np.ndarray) -> list[str]:
     return lines
 
 
+@document_deck_options
 class AnsysExporter(Exporter):
     """MAPDL blocked archive (``.cdb``) with SHELL181, and one ``SFE``/``F`` load-step file per case.
 
     Options
     -------
-    thickness : float, m, optional
-        Shell thickness for every element (default: the mesh's, else 0.01 m).
-    material : dict, optional
-        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel.
-    supports : (3 k,) int, optional
-        0-based node indices of the 3-2-1 supports, three per connected component.
-    multi_component : {'support', 'refuse'}
-        Several unconnected parts: support each determinately (default) or refuse.
+    {deck_options}
     """
 
     name = "ansys"
@@ -132,7 +125,7 @@ class AnsysExporter(Exporter):
             written.append(path)
         cdb = out_dir / f"{basename}.cdb"
         with atomic_path(cdb) as tmp:
-            tmp.write_text(_archive(case_set, basename=basename, supports=sup, mat=_material(case_set, material),
+            tmp.write_text(_archive(case_set, basename=basename, supports=sup, mat=material_props(case_set, material),
                                     thickness=thickness, wetted=faces), encoding="ascii")
         mac = out_dir / f"{basename}_solve.mac"
         with atomic_path(mac) as tmp:
@@ -141,9 +134,6 @@ class AnsysExporter(Exporter):
         # the manifest lists them in the order a user runs them
         return [cdb, mac, *written]
 
-
-def _material(case_set: LoadCaseSet, overrides: Mapping[str, Any] | None) -> dict[str, float]:
-    return material(case_set, overrides)
 
 
 def _archive(cs: LoadCaseSet, *, basename: str, supports: Any, mat: Mapping[str, float],

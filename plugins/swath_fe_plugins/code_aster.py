@@ -66,14 +66,13 @@ from swath_fe.exporters import Exporter
 from swath_fe.files import atomic_path
 from swath_fe.loadcases.container import MESHIO_TYPES, LoadCaseSet
 
-from .fe_decks import loaded_faces, material, plan_supports, thickness_groups, warn_once
+from .fe_decks import LOADED, SUPPORTS, document_deck_options, loaded_faces, plan_supports, thickness_groups
+from .fe_decks import material as material_props, warn_once
 
 LOG = logging.getLogger(__name__)
 
 #: Code_Aster group names have at most 24 characters.
 GROUP_LEN = 24
-LOADED = "LOADED"
-SUPPORTS = "SUPPORTS"
 MESH_UNIT = 20
 #: Above this many per-face and per-node groups the MED file gets large: warn.
 MANY_FACE_GROUPS = 10_000
@@ -102,19 +101,13 @@ def _r(x: float) -> str:
     return repr(float(x))
 
 
+@document_deck_options
 class CodeAsterExporter(Exporter):
     """MED mesh with face and node groups, a ``.comm`` with PRES_REP/FORCE_NODALE and MECA_STATIQUE per case.
 
     Options
     -------
-    thickness : float, m, optional
-        Shell thickness for every element (default: the mesh's, else 0.01 m).
-    material : dict, optional
-        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel.
-    supports : (3 k,) int, optional
-        0-based node indices of the 3-2-1 supports, three per connected component.
-    multi_component : {'support', 'refuse'}
-        Several unconnected parts: support each determinately (default) or refuse.
+    {deck_options}
     """
 
     name = "code_aster"
@@ -144,7 +137,7 @@ class CodeAsterExporter(Exporter):
             _write_med(tmp, case_set, groups, supports=sup, forced=np.flatnonzero(forced))
         comm = out_dir / f"{basename}.comm"
         with atomic_path(comm) as tmp:
-            tmp.write_text(_comm(case_set, basename=basename, supports=sup, mat=_material(case_set, material),
+            tmp.write_text(_comm(case_set, basename=basename, supports=sup, mat=material_props(case_set, material),
                                  tgroups=tgroups, faces=faces), encoding="ascii")
         export = out_dir / f"{basename}.export"
         with atomic_path(export) as tmp:
@@ -152,9 +145,6 @@ class CodeAsterExporter(Exporter):
         LOG.info("code_aster: wrote %s, %s (%d cases, %d face groups)", med, comm, len(case_set), faces.size)
         return [med, comm, export]
 
-
-def _material(case_set: LoadCaseSet, overrides: Mapping[str, Any] | None) -> dict[str, float]:
-    return material(case_set, overrides)
 
 
 def _cell_groups(cs: LoadCaseSet, faces: np.ndarray, tgroups: Sequence[tuple[float, np.ndarray]]) -> dict[str, np.ndarray]:

@@ -1,5 +1,5 @@
-"""Helpers shared by the FE-deck exporters (CalculiX, Nastran): model checks, supports,
-sections, material.
+"""Helpers shared by the FE-deck exporters (CalculiX, Abaqus, Nastran, ANSYS, Code_Aster):
+model checks, supports, sections, material, and the documentation of their common options.
 
 Before a solver deck is written, :func:`plan_supports` checks the model: it counts
 the connected components of the shell mesh (faces sharing a node belong to one
@@ -33,6 +33,35 @@ STEEL: Mapping[str, float] = {"E": 2.1e11, "nu": 0.3, "rho": 7850.0}
 DEFAULT_THICKNESS = 0.01
 #: Relative tolerance for grouping equal thicknesses into one section.
 THICKNESS_RTOL = 1e-9
+#: Name of the element component / group of the faces loaded in some case (ANSYS,
+#: Code_Aster) and of the node component / group of the support nodes.
+LOADED = "LOADED"
+SUPPORTS = "SUPPORTS"
+
+#: The ``Options`` entries every FE deck exporter shares (numpydoc, indented as in a
+#: class docstring); :func:`document_deck_options` puts them in place of
+#: ``{deck_options}``.
+DECK_OPTIONS_DOC = """\
+    thickness : float, m, optional
+        Shell thickness for every element (default: the mesh's, else 0.01 m).
+    material : dict, optional
+        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel.
+    supports : (3 k,) int, optional
+        0-based node indices of the 3-2-1 supports, three per connected component
+        (default: chosen automatically per component, :func:`swath_fe_plugins.fe_decks.plan_supports`).
+    multi_component : {'support', 'refuse'}
+        A mesh of several unconnected parts: support each one determinately
+        (default) or refuse with an error naming them."""
+
+
+def document_deck_options(cls):
+    """Class decorator: the class docstring's line ``{deck_options}`` becomes
+    :data:`DECK_OPTIONS_DOC` (so the shared options are documented once)."""
+    doc = cls.__doc__ or ""
+    if "    {deck_options}" not in doc:
+        raise ValueError(f"{cls.__qualname__}: the docstring has no '{{deck_options}}' line")
+    cls.__doc__ = doc.replace("    {deck_options}", DECK_OPTIONS_DOC)
+    return cls
 
 
 # Messages already warned about, per mesh or case set: every deck exporter calls the

@@ -43,7 +43,7 @@ from swath_fe.files import atomic_path
 from swath_fe.exporters import Exporter, ExporterOption
 from swath_fe.loadcases.container import LoadCaseSet
 
-from .fe_decks import material, plan_supports, thickness_groups
+from .fe_decks import document_deck_options, material, plan_supports, thickness_groups
 
 LOG = logging.getLogger(__name__)
 
@@ -77,14 +77,17 @@ def _field8(v: Any) -> str:
     return f"{s:<8}"
 
 
+def _card(fields: Sequence[Any], *, first: str, cont: str, per_line: int, field) -> list[str]:
+    """Lines of one fixed-format card: ``first`` then ``per_line`` fields (``field(v)``)
+    on the first line, ``cont`` and the next ones on each continuation line."""
+    fields = list(fields)
+    return [((first if k == 0 else cont) + "".join(field(v) for v in fields[k:k + per_line])).rstrip()
+            for k in range(0, max(len(fields), 1), per_line)]
+
+
 def large_card(name: str, fields: Sequence[Any]) -> list[str]:
     """Lines of a large-field card ``NAME*`` (4 fields of 16 characters a line)."""
-    lines = []
-    fields = list(fields)
-    for k in range(0, max(len(fields), 1), 4):
-        head = f"{name + '*':<8}" if k == 0 else f"{'*':<8}"
-        lines.append((head + "".join(_field16(v) for v in fields[k:k + 4])).rstrip())
-    return lines
+    return _card(fields, first=f"{name + '*':<8}", cont=f"{'*':<8}", per_line=4, field=_field16)
 
 
 def _column16(col) -> list[str]:
@@ -137,29 +140,16 @@ def large_cards(name: str, columns: Sequence[Any]) -> list[str]:
 
 def small_card(name: str, fields: Sequence[Any]) -> list[str]:
     """Lines of a small-field card (8 fields of 8 characters a line)."""
-    lines = []
-    fields = list(fields)
-    for k in range(0, max(len(fields), 1), 8):
-        head = f"{name:<8}" if k == 0 else f"{'+':<8}"
-        lines.append((head + "".join(_field8(v) for v in fields[k:k + 8])).rstrip())
-    return lines
+    return _card(fields, first=f"{name:<8}", cont=f"{'+':<8}", per_line=8, field=_field8)
 
 
+@document_deck_options
 class NastranExporter(Exporter):
     """Nastran SOL 101 bulk data with PLOAD4 face pressures and FORCE nodal loads.
 
     Options
     -------
-    thickness : float, m, optional
-        Shell thickness for every element (default: the mesh's, else 0.01 m).
-    material : dict, optional
-        Overrides of ``E`` (Pa), ``nu``, ``rho`` (kg/m^3); default steel.
-    supports : (3 k,) int, optional
-        0-based node indices of the 3-2-1 supports, three per connected component
-        (default: chosen automatically per component, as for CalculiX).
-    multi_component : {'support', 'refuse'}
-        A mesh of several unconnected parts: support each one determinately
-        (default) or refuse with an error naming them.
+    {deck_options}
     pressure : {'pload4', 'force'}
         How the face pressure is written: PLOAD4 per loaded element (default), or
         nodal FORCE cards carrying the same resultant force and moment (for MYSTRAN
