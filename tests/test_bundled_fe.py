@@ -12,14 +12,16 @@ feed every test here:
   reports, within 1 % of the pressure resultant.  The default suite runs three
   steps (the design case and two phases, ccx needs ~6 s of CPU per step on this
   model); the slow suite runs all of them;
-* the Nastran deck's PLOAD4 and FORCE cards sum to the manifest's loads;
+* the Nastran deck's cards sum to the manifest's loads, force and moment; the bundled
+  config writes the pressure as FORCE cards (``[output.nastran] pressure = "force"``);
 * MYSTRAN solves the bundled cases as a Nastran deck (its ``pressure='force'`` form:
   MYSTRAN 18 misapplies PLOAD4 across subcases, see tests/test_mystran.py) with SPC
   forces equal to minus the applied loads within 1e-6 of the pressure resultant |P|,
   force and moment; an unbalanced variant makes the check able to fail.  The default
   suite solves a reduced set (the design case, phases 0 and 90 deg, the unbalanced
-  variant) in one run; the slow suite all 13 subcases, and the PLOAD4 deck as written
-  one subcase at a time.
+  variant) in one run; the slow suite all 13 subcases, the deck exactly as the run
+  wrote it (all subcases in one MYSTRAN run, its applied loads checked against the
+  deck's cards, |P| from the manifest), and the PLOAD4 form one subcase at a time.
 """
 
 from __future__ import annotations
@@ -194,19 +196,25 @@ def test_bundled_nastran_loads_sum_to_the_manifest(bundled):
     res = bundled["stage"].equilibrium_residuals
     assert len(sids) == len(res)
     assert sum(line.startswith("SPC1") for line in text.splitlines()) == 3  # one component, 3-2-1
+    # the config asks for the pressure as FORCE cards: the manifest records it, no PLOAD4 is written
+    (nastran,) = [e for e in bundled["manifest"]["exports"] if e["format"] == "nastran"]
+    assert nastran["options"] == {"pressure": "force"} == bundled["cfg"].data["output"]["nastran"]
+    assert "PLOAD4" not in cards and len(cards["FORCE"]) > len(grids)
+    ref = np.asarray(bundled["manifest"]["reference_point"])
+    length = float(np.ptp(np.array(list(grids.values())), axis=0).max())
     for sid, r in zip(sids, res):
-        fp = np.zeros(3)
         fn = np.zeros(3)
-        for f in cards.get("PLOAD4", []):
+        mn = np.zeros(3)
+        for f in cards["FORCE"]:
             if f[0] == sid:
-                g = np.array([grids[n] for n in elems[int(f[1])]])
-                fp += _nastran_float(f[2]) * 0.5 * sum(np.cross(g[i], g[(i + 1) % len(g)]) for i in range(len(g)))
-        for f in cards.get("FORCE", []):
-            if f[0] == sid:
-                fn += _nastran_float(f[3]) * np.array([_nastran_float(v) for v in f[4:7]])
-        # 10 significant digits per card: the sums agree to 1e-9 of the gross load
-        assert np.allclose(fp, r["pressure_force"], rtol=0, atol=1e-9 * r["load_scale"])
-        assert np.allclose(fn, r["nodal_force"], rtol=0, atol=1e-9 * r["load_scale"])
+                F = _nastran_float(f[3]) * np.array([_nastran_float(v) for v in f[4:7]])
+                fn += F
+                mn += np.cross(grids[int(f[1])] - ref, F)
+        # pressure and inertia in the same cards: their sum is the manifest's pressure + nodal
+        # load, force and moment (10 significant digits per card: to 1e-9 of the gross load)
+        assert np.allclose(fn, np.add(r["pressure_force"], r["nodal_force"]), rtol=0, atol=1e-9 * r["load_scale"])
+        assert np.allclose(mn, np.add(r["pressure_moment"], r["nodal_moment"]), rtol=0,
+                           atol=1e-9 * r["load_scale"] * length)
 
 
 def test_element_sets_keep_file_order_whatever_the_hash_seed():
@@ -313,8 +321,9 @@ def test_mystran_solves_every_bundled_subcase(bundled, mystran, tmp_path):
 
 @pytest.mark.slow
 def test_mystran_reads_the_bundled_pload4_deck_one_subcase_at_a_time(bundled, mystran, tmp_path):
-    """The deck as ``make run`` writes it (PLOAD4), one subcase per MYSTRAN run (the
-    multi-subcase PLOAD4 bug does not apply): the same balance."""
+    """The PLOAD4 form of the bundled deck (the exporter's default, which the bundled
+    config overrides), one subcase per MYSTRAN run (the multi-subcase PLOAD4 bug does not
+    apply): the same balance."""
     from swath_fe.loadcases import LoadCaseSet
 
     cs = _bundled_cases(bundled)
@@ -323,3 +332,70 @@ def test_mystran_reads_the_bundled_pload4_deck_one_subcase_at_a_time(bundled, my
                           reference_point=cs.reference_point)
         (row,) = _check_mystran(mystran, one, tmp_path / str(k), pressure="pload4")
         print("mystran PLOAD4 subcase %-33s |P| %.4g N  |SPC|/|P| %.2e  force error %.1e  moment error %.1e" % row)
+
+
+def mystran_on_written_deck(exe, loadcases: Path, work: Path) -> list[tuple]:
+    """MYSTRAN on the Nastran deck a run wrote, as written, all subcases in one run.
+
+    ``loadcases`` is the run's ``loadcases`` folder (its manifest.json and .bdf); the deck
+    is copied to ``work`` (MYSTRAN writes its files beside it).  Per subcase (in the
+    manifest's case order, checked against the deck's LABELs): MYSTRAN's applied loads
+    (its OLOAD table) equal the deck's own FORCE cards grid by grid (so the loads of
+    that subcase, not another's, were applied: the PLOAD4 bug showed there), and the SPC
+    force equals minus the applied load, ``|SPC + applied| / |P| < MYSTRAN_LEVEL``, with
+    the applied load and |P| = |pressure_force| from the manifest; the moment likewise
+    below MYSTRAN_MOMENT_LEVEL of |P| times the model length.
+
+    Returns rows (case, |P| N, |SPC|/|P|, force error / |P|, moment error / (|P| L)).
+    """
+    from swath_fe_plugins.mystran import read_f06_table, run_mystran, support_resultant
+
+    manifest = json.loads((loadcases / "manifest.json").read_text())
+    (nastran,) = [e for e in manifest["exports"] if e["format"] == "nastran"]
+    (bdf,) = [f["path"] for f in nastran["files"]]
+    work.mkdir(parents=True, exist_ok=True)
+    deck = work / Path(bdf).name
+    shutil.copy(loadcases / bdf, deck)
+    text = deck.read_text()
+    cards = parse_bdf(text)
+    grids = {int(f[0]): np.array([_nastran_float(v) for v in f[2:5]]) for f in cards["GRID"]}
+    labels = re.findall(r"^\s*LABEL = (.*)$", text, flags=re.M)
+    sids = re.findall(r"^\s*LOAD = (\d+)", text, flags=re.M)
+    cases = manifest["cases"]
+    assert labels == [c["name"] for c in cases] and len(sids) == len(cases)
+    f06 = run_mystran(exe, deck)
+    spc, applied = read_f06_table(f06, "spc"), read_f06_table(f06, "applied")
+    assert sorted(spc) == sorted(applied) == list(range(1, len(cases) + 1))
+    ref = np.asarray(manifest["reference_point"])
+    length = float(np.ptp(np.array(list(grids.values())), axis=0).max())
+    rows = []
+    for k, (case, sid) in enumerate(zip(cases, sids), start=1):
+        eq = {key: np.asarray(v) for key, v in case["equilibrium"].items() if isinstance(v, list)}
+        P = float(np.linalg.norm(eq["pressure_force"]))
+        want: dict[int, np.ndarray] = {}
+        for f in cards["FORCE"]:
+            if f[0] == sid:
+                g = int(f[1])
+                want[g] = want.get(g, 0.0) + _nastran_float(f[3]) * np.array([_nastran_float(v) for v in f[4:7]])
+        got = applied[k]
+        big = max(float(np.abs(v).max()) for v in want.values())
+        assert set(got) == set(want), (case["name"], len(got), len(want))
+        # the F06 prints 7 significant digits
+        assert max(float(np.abs(got[g][:3] - want[g]).max()) for g in want) < 1e-6 * big, case["name"]
+        F, M = support_resultant(spc[k], grids, ref)
+        ef = float(np.linalg.norm(F + eq["residual_force"])) / P
+        em = float(np.linalg.norm(M + eq["residual_moment"])) / (P * length)
+        assert ef < MYSTRAN_LEVEL and em < MYSTRAN_MOMENT_LEVEL, (case["name"], F, eq["residual_force"], M)
+        rows.append((case["name"], P, float(np.linalg.norm(F)) / P, ef, em))
+    return rows
+
+
+@pytest.mark.slow
+def test_mystran_solves_the_deck_the_bundled_config_writes(bundled, mystran, tmp_path):
+    """Issue 24's acceptance line: the .bdf the bundled run wrote (the full frequency
+    grid of examples/swath4.toml, 13 subcases: the design case and its phase set), as
+    written, in one MYSTRAN run."""
+    rows = mystran_on_written_deck(mystran, bundled["out"], tmp_path)
+    assert len(rows) == len(bundled["manifest"]["cases"]) == 13
+    for r in rows:
+        print("mystran written-deck subcase %-28s |P| %.4g N  |SPC|/|P| %.2e  force error %.1e  moment error %.1e" % r)

@@ -24,7 +24,8 @@ CTRIA3 and CQUAD4 in large-field format.
 PLOAD4 (each face's force shared among its nodes with the container's resultant and
 moment, see :func:`pressure_nodal_forces`), added to the case's own nodal forces.  MYSTRAN 18.0 needs this for decks with more
 than one subcase: it applies the PLOAD4 pressures of the LAST subcase to every
-subcase (docs/guide/mystran.md).
+subcase (docs/guide/mystran.md).  A config sets it with ``[output.nastran] pressure =
+"force"`` (declared in :attr:`NastranExporter.config_options`); the bundled example does.
 
 May import numpy, :mod:`swath_fe.exporters`, :mod:`swath_fe.files`,
 :mod:`swath_fe.loadcases.container` and :mod:`.fe_decks`.
