@@ -180,8 +180,9 @@ def swath_config(key: str, p: SwathParams, x_g: float) -> str:
         tables["output"] = {"formats": ["hdf5", "meshio", "calculix", "nastran"]}
         # the deck then solves balanced in MYSTRAN too (it applies the last subcase's
         # PLOAD4 to every subcase); same resultant and moment per face (docs/guide/mystran.md)
-        tables["output.nastran"] = {"#0": "pressure as nodal FORCE cards: MYSTRAN 18 misreads PLOAD4 in decks of several subcases",
-                                    "pressure": "force"}
+        tables["output.nastran"] = {
+            "#0": "pressure as nodal FORCE cards: MYSTRAN 18 misreads PLOAD4 in decks of several subcases",
+            "pressure": "force"}
     return _toml(tables, f"# {ref['name']}: configuration written by examples/generate_swath.py; edit the script, not this file.")
 
 

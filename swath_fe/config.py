@@ -791,8 +791,8 @@ def _check_exporter_tables(data: dict, source: str, *, written=()) -> None:
         if fmt == "formats":
             continue
         if fmt not in installed:
-            raise ValueError(f"{source}: output.{fmt} = {table!r}: no exporter named {fmt!r} for these options; installed: "
-                             f"{', '.join(sorted(installed)) or '(none)'}")
+            raise ValueError(f"{source}: output.{fmt} = {table!r}: no exporter named {fmt!r} for these options; "
+                             f"installed: {', '.join(sorted(installed)) or '(none)'}")
         if fmt in written and fmt not in out["formats"]:
             raise ValueError(f"{source}: output.{fmt} = {table!r}: options of an exporter that output.formats = "
                              f"{out['formats']!r} does not request; add {fmt!r} to output.formats or remove the table")
