@@ -518,6 +518,23 @@ def _os_error_text(exc: OSError) -> str:
     return text
 
 
+def _single_thread_blas_here() -> None:
+    """Single-threaded BLAS in this process unless the environment says otherwise.
+
+    The main process's linear algebra is small (section matrices, 5 x 5 systems,
+    (n_omega, 6) x (6, n_panels) products) while pool workers, each single-threaded
+    (:mod:`swath_fe.procpool`), use the cores beside it: threaded BLAS here only
+    oversubscribes them.  Measured on the 2-core machine under load: the strip
+    model's damping of SWATH 4 (``roll_damping.damp_strip``) 0.72 s single-threaded
+    against 1.3-3.1 s threaded.  Only effective before numpy is imported (the CLI
+    imports it lazily); an explicit ``OPENBLAS_NUM_THREADS`` (or OMP/MKL) wins.
+    """
+    import os
+
+    for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(k, "1")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``swath-fe`` console script.
 
@@ -531,6 +548,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         Exit status (0, 1, 2 or 130).
     """
+    _single_thread_blas_here()
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     verbose = "-v" in argv or "--verbose" in argv
