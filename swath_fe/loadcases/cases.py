@@ -367,7 +367,7 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
         source = "unit_amplitude"
     A = level_v / abs(X) if source != "unit_amplitude" else 1.0
     theta = math.degrees(math.atan2(X.imag, X.real)) % 360.0
-    g = float(analysis.settings.g)
+    g = rm.g
     lam = conventions.wavelength(w_d, g)
     unit = "N m" if component == "M" else "N"
     name = name or f"design_{cut}_{component}"

@@ -213,7 +213,7 @@ def spectral_load_cases(analysis, target: TargetMesh, *, omegas=None, n_frequenc
                              model=model, analysis_3d=analysis_3d)
     ref = np.asarray(reference_point, dtype=float).reshape(3)
     node_m = _node_masses(analysis, target, masses, model, analysis_3d)
-    g = float(analysis.settings.g)
+    g = response_model(analysis, model, analysis_3d).g
     # The motions and cut loads at the grid (the analysis' answer, cached: build_load_cases asks again).
     fd = frequency_data(analysis, w, model=model, with_loads=True, analysis_3d=analysis_3d)
     cut_names = tuple(c.name for c in fd.loads.cuts)
