@@ -519,16 +519,10 @@ def _os_error_text(exc: OSError) -> str:
 
 
 def _single_thread_blas_here() -> None:
-    """Single-threaded BLAS in this process unless the environment says otherwise.
-
-    The main process's linear algebra is small (section matrices, 5 x 5 systems,
-    (n_omega, 6) x (6, n_panels) products) while pool workers, each single-threaded
-    (:mod:`swath_fe.procpool`), use the cores beside it: threaded BLAS here only
-    oversubscribes them.  Measured on the 2-core machine under load: the strip
-    model's damping of SWATH 4 (``roll_damping.damp_strip``) 0.72 s single-threaded
-    against 1.3-3.1 s threaded.  Only effective before numpy is imported (the CLI
-    imports it lazily); an explicit ``OPENBLAS_NUM_THREADS`` (or OMP/MKL) wins.
-    """
+    """Single-threaded BLAS in this process unless the environment says otherwise:
+    its linear algebra is small while single-threaded pool workers use the cores
+    (:mod:`swath_fe.procpool`); threaded BLAS only oversubscribes them (SWATH 4's
+    ``damp_strip``, loaded 2-core machine: 0.72 s against 1.3-3.1 s); before numpy's import."""
     import os
 
     for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):

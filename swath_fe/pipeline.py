@@ -706,12 +706,33 @@ def _close(callback) -> None:
         close()
 
 
+def design_frequencies(analysis, config, *, backend_3d: bool) -> list:
+    """The frequency (rad/s) of the run's design wave when the strip analysis
+    decides it (``[load_cases] model`` strip or 2D, the 3D backend only checking
+    it): the 3D check then solves it in its first batch (:func:`run_3d`'s
+    ``prefetch``) instead of alone afterwards for the modelling error at the
+    design wave.  Empty when the 3D model makes the design wave or there are no
+    load cases."""
+    from swath_fe.loadcases import design_frequency
+
+    lc = config.data.get("load_cases", {})
+    if backend_3d or not lc.get("enabled", True):
+        return []
+    cut, comp = lc.get("response", ["crossdeck_midpoint", "M"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return [design_frequency(analysis, cut=cut, component=comp, model=lc.get("model", "strip")).omega]
+
+
 def run_3d(config, analysis, mass, *, scheduler: str | None = None, dask_workers: int | None = None,
-           progress: Callable | None = None):
+           progress: Callable | None = None, prefetch=None):
     """The 3D backend (:mod:`swath_fe.hydro3d`) beside the strip analysis: its
     frequencies on the local pool (``analysis.settings.workers``, default the
     CPU count) or on Dask (a scheduler address, or a LocalCluster of
     ``dask_workers`` processes).
+
+    ``prefetch``: frequencies (rad/s) solved in the same batch for later
+    ``Analysis3D.at`` calls (:func:`design_frequencies`).
 
     Returns
     -------
@@ -754,7 +775,7 @@ def run_3d(config, analysis, mass, *, scheduler: str | None = None, dask_workers
 
                 omega = peak_frequencies(analysis, n)
             return run_compare(analysis, mass, n_frequencies=n, workers=workers, scheduler=client, callback=callback,
-                               backend=backend, omega=omega)
+                               backend=backend, omega=omega, prefetch=prefetch)
     except ImportError as exc:
         raise InputError(str(exc)) from exc
     finally:
@@ -894,7 +915,8 @@ def _run_locked(config, out_dir, *, overrides, inputs, progress, scheduler, dask
     a3 = None
     if inputs.settings.compare or inputs.settings.backend == "capytaine":
         # The 3D backend next to the strip analysis, before anything is written.
-        a3 = run_3d(config, analysis, inputs.mass, scheduler=scheduler, dask_workers=dask_workers, progress=progress)
+        a3 = run_3d(config, analysis, inputs.mass, scheduler=scheduler, dask_workers=dask_workers, progress=progress,
+                    prefetch=design_frequencies(analysis, config, backend_3d=inputs.settings.backend == "capytaine"))
     # Every output is written into a staging directory beside DIR, which then
     # replaces DIR in one rename: a run that fails or is killed on the way
     # leaves the previous output whole, never a mix of two runs.

@@ -151,3 +151,46 @@ def test_the_branch_search_finds_a_planted_branch(tmp_path):
     f = tmp_path / "planted.py"
     f.write_text("def f(model, a):\n    if model == '3d':\n        return a.model in ('strip', '2d')\n")
     assert len(_model_name_comparisons(f)) == 2
+
+
+class _StripAsPanels:
+    """A 3D backend stand-in: the strip analysis' own sections as panels
+    (swath_fe.hydro3d.backend.strip_result), each frequency solved on its own, as
+    Capytaine's are (so a frequency's answer does not depend on its batch); records
+    each solve."""
+
+    def __init__(self, analysis):
+        self.analysis, self.calls = analysis, []
+
+    def solve(self, omega, *, workers=None, callback=None, scheduler=None):
+        from swath_fe.hydro3d.backend import strip_result
+
+        w = np.sort(np.atleast_1d(np.asarray(omega, dtype=float)))
+        self.calls.append(w)
+        out = None
+        for v in w:
+            h = strip_result(self.analysis.at([v]).strips)
+            out = h if out is None else out.merged(h)
+        return out
+
+
+def test_a_prefetched_3d_frequency_is_solved_in_the_first_batch_and_answers_as_a_later_solve(analysis):
+    """The pipeline's 3D check solves the design wave's frequency with its own
+    (analyse_3d's prefetch): the grid stays the asked one, the later at() solves
+    nothing and answers bit for bit as the solve it replaces."""
+    from swath_fe.hydro3d.analysis3d import analyse_3d
+
+    grid = analysis.omega[[3, 5, 7]]
+    w_d = 0.5 * (analysis.omega[5] + analysis.omega[6])
+    later, first = _StripAsPanels(analysis), _StripAsPanels(analysis)
+    mass = MassConfig(z_g=-1.0)
+    a_late = analyse_3d(analysis.hull, analysis.settings, mass, grid, ship=analysis.mass, backend=later)
+    a_pre = analyse_3d(analysis.hull, analysis.settings, mass, grid, ship=analysis.mass, backend=first,
+                       prefetch=[w_d, grid[1]])  # a grid frequency asked again is not solved twice
+    assert len(first.calls) == 1 and np.array_equal(first.calls[0], np.sort(np.r_[grid, w_d]))
+    np.testing.assert_array_equal(a_pre.omega, a_late.omega)
+    np.testing.assert_array_equal(a_pre.loads.integrated, a_late.loads.integrated)
+    r_late, r_pre = a_late.at([w_d]), a_pre.at([w_d])
+    assert len(later.calls) == 2 and len(first.calls) == 1  # only the late one solved again
+    np.testing.assert_array_equal(r_pre.loads.integrated, r_late.loads.integrated)
+    np.testing.assert_array_equal(r_pre.motions.rao, r_late.motions.rao)

@@ -59,13 +59,12 @@ and the hydro3d modules.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..conventions import COMPONENTS, frequency_of_wavelength, wavelength
+from ..conventions import COMPONENTS, wavelength
 from ..cut_loads import Cut, CutLoads
 from ..geometry import overall_beam
 from ..mass import MassConfig, build_ship_mass, section_layout
@@ -378,43 +377,6 @@ def cut_loads_3d(hydro: HydroResult, ship, motions: Motions, cuts) -> CutLoads3D
 
 
 # ---------------------------------------------------------------- pipeline
-def choose_frequencies(omega, curves, n: int, *, g: float = 9.81, b_overall: float,
-                       lambda_range=(1.5, 25.0)) -> np.ndarray:
-    """``n`` frequencies for the 3D solution, placed where the strip result
-    needs them: equal steps of a measure that adds, over log wavelength, a
-    uniform part and the arc length of each normalised strip curve |H| /
-    max |H| (so the points crowd where the strip loads change fast and around
-    their peaks), over lambda / B_overall in ``lambda_range``.
-
-    Parameters
-    ----------
-    omega : (m,) float, rad/s: the strip grid
-    curves : sequence of (m,) complex: strip transfer functions to follow
-    """
-    omega = np.asarray(omega, dtype=float)
-    lam = wavelength(omega, g)
-    lo, hi = (v * b_overall for v in lambda_range)
-    order = np.argsort(lam)
-    lam = lam[order]
-    s = np.log(lam)
-    keep = (lam >= lo * 0.999) & (lam <= hi * 1.001)
-    measure = np.zeros(s.size)
-    span = s[keep][-1] - s[keep][0] if keep.sum() > 1 else 1.0
-    steps = np.zeros(s.size - 1)
-    for c in curves:
-        a = np.abs(np.asarray(c))[order]
-        a = a / max(a[keep].max() if keep.any() else a.max(), 1e-300)
-        steps += np.abs(np.diff(a))
-    steps = np.where(keep[1:] & keep[:-1], steps + 0.6 * len(curves) * np.diff(s) / span, 0.0)
-    measure[1:] = np.cumsum(steps)
-    if measure[-1] <= 0:
-        lam_new = np.geomspace(lo, hi, n)
-    else:
-        targets = np.linspace(measure[keep][0], measure[keep][-1], n)
-        lam_new = np.exp(np.interp(targets, measure, s))
-    return np.unique(np.sort(frequency_of_wavelength(lam_new, g)))
-
-
 @dataclass(frozen=True)
 class Analysis3D:
     """A 3D backend's analysis of one hull.
@@ -495,13 +457,19 @@ class Analysis3D:
             self._solved[missing.tobytes()] = h
             known = known.merged(h)
         idx = np.array([int(np.argmin(np.abs(known.omega - v))) for v in w])
-        hyd = replace(known, omega=known.omega[idx], added_mass=known.added_mass[idx], damping=known.damping[idx],
-                      excitation=known.excitation[idx], froude_krylov=known.froude_krylov[idx],
-                      pressure=known.pressure[idx], seconds=known.seconds[idx])
+        hyd = take_frequencies(known, idx)
         damped, _ = damp_roll_3d(hyd, self.mass, self.roll_damping)
         mot = solve_motions(damped, self.mass)
         loads = cut_loads_3d(damped, self.mass, mot, self.loads.cuts)
         return Response3D(w.copy(), hyd, mot, loads, not missing.size, damped_hydro=damped)
+
+
+def take_frequencies(h: HydroResult, idx) -> HydroResult:
+    """The frequencies ``idx`` (an index array into ``h.omega``, in its order) of a result."""
+    idx = np.asarray(idx, dtype=int)
+    return replace(h, omega=h.omega[idx], added_mass=h.added_mass[idx], damping=h.damping[idx],
+                   excitation=h.excitation[idx], froude_krylov=h.froude_krylov[idx], pressure=h.pressure[idx],
+                   seconds=h.seconds[idx])
 
 
 @dataclass(frozen=True)
@@ -537,7 +505,7 @@ class Response3D:
 
 def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hull", workers: int | None = None,
                scheduler=None, callback=None, cuts=None, ship=None, backend=None,
-               roll_damping="settings") -> Analysis3D:
+               roll_damping="settings", prefetch=None) -> Analysis3D:
     """The 3D path: panel mesh, Capytaine at ``omega``, motions, cut loads.
 
     Parameters
@@ -557,6 +525,12 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
     roll_damping : "settings", RollDampingConfig or None
         The viscous roll damping: "settings" (default) ``settings.roll_damping``,
         the strip model's; None: potential flow only.
+    prefetch : sequence of float, rad/s, optional
+        Frequencies the caller will ask :meth:`Analysis3D.at` for later (e.g. the
+        design wave's): solved in the same batch as ``omega`` (on two workers, five
+        frequencies and a sixth take the same three rounds) and kept for ``at``, not
+        added to the grid.  Each frequency's solution is independent of the others,
+        so the answers are those of a later solve.
     """
     from ..geometry import KIND_DRY
 
@@ -579,14 +553,25 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
 
         backend = CapytaineBackend(hull, panels=settings.panels_3d, rho=settings.rho, g=settings.g)
     t0 = time.perf_counter()
-    res = backend.solve(omega, workers=workers, scheduler=scheduler, callback=callback)
+    grid = np.sort(np.atleast_1d(np.asarray(omega, dtype=float)))
+    extra = np.zeros(0) if prefetch is None else np.unique(np.asarray(prefetch, dtype=float).reshape(-1))
+    if extra.size:
+        extra = extra[np.min(np.abs(extra[:, None] - grid[None, :]), axis=1) > 1e-12 * extra]
+    res = backend.solve(np.concatenate([grid, extra]), workers=workers, scheduler=scheduler, callback=callback)
+    solved_later = None
+    if extra.size:
+        on_grid = np.array([np.min(np.abs(grid - v)) <= 1e-12 * v for v in res.omega])
+        res, solved_later = take_frequencies(res, np.flatnonzero(on_grid)), take_frequencies(res, np.flatnonzero(~on_grid))
     secs = time.perf_counter() - t0
     # the string "settings" (the default) takes the strip model's; anything else is used as given
     rd = getattr(settings, "roll_damping", None) if isinstance(roll_damping, str) else roll_damping
     damped, lin = damp_roll_3d(res, ship, rd)
     mot = solve_motions(damped, ship)
     loads = cut_loads_3d(damped, ship, mot, cuts)
-    return Analysis3D(hydro=res, mesh=getattr(backend, "mesh", None), mass=ship, motions=mot, loads=loads,
+    a3 = Analysis3D(hydro=res, mesh=getattr(backend, "mesh", None), mass=ship, motions=mot, loads=loads,
                       omega=res.omega, b_overall=overall_beam(hull=hull), seconds=secs,
                       workers=1 if workers is None else int(workers), notes=tuple(mot.notes), backend=backend,
                       roll_damping=rd if lin is not None else None, roll_linearisation=lin)
+    if solved_later is not None:
+        a3._solved[solved_later.omega.tobytes()] = solved_later
+    return a3

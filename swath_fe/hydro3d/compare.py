@@ -1,7 +1,7 @@
 """Strip theory against 3D: frequency choice, peak table, figures, summary.
 
 :func:`run_compare` takes a finished strip :class:`~swath_fe.analysis.Analysis`,
-chooses the 3D frequencies from it (:func:`~swath_fe.hydro3d.analysis3d.choose_frequencies`,
+chooses the 3D frequencies from it (:func:`choose_frequencies`,
 dense around the strip peaks of the midpoint M and V2), runs the 3D backend
 on the same mass model and cuts, and returns an :class:`~swath_fe.hydro3d.analysis3d.Analysis3D`.
 :func:`peak_table` sets the two side by side: for each cut and component the
@@ -23,18 +23,58 @@ import math
 
 import numpy as np
 
-from ..conventions import COMPONENTS, wavelength
+from ..conventions import COMPONENTS, frequency_of_wavelength, wavelength
 from ..geometry import overall_beam
-from .analysis3d import Analysis3D, analyse_3d, choose_frequencies
+from .analysis3d import Analysis3D, analyse_3d
 
 MOTION_MODES = ("sway", "heave", "roll")
 
 
+def choose_frequencies(omega, curves, n: int, *, g: float = 9.81, b_overall: float,
+                       lambda_range=(1.5, 25.0)) -> np.ndarray:
+    """``n`` frequencies for the 3D solution, placed where the strip result
+    needs them: equal steps of a measure that adds, over log wavelength, a
+    uniform part and the arc length of each normalised strip curve |H| /
+    max |H| (so the points crowd where the strip loads change fast and around
+    their peaks), over lambda / B_overall in ``lambda_range``.
+
+    Parameters
+    ----------
+    omega : (m,) float, rad/s: the strip grid
+    curves : sequence of (m,) complex: strip transfer functions to follow
+    """
+    omega = np.asarray(omega, dtype=float)
+    lam = wavelength(omega, g)
+    lo, hi = (v * b_overall for v in lambda_range)
+    order = np.argsort(lam)
+    lam = lam[order]
+    s = np.log(lam)
+    keep = (lam >= lo * 0.999) & (lam <= hi * 1.001)
+    measure = np.zeros(s.size)
+    span = s[keep][-1] - s[keep][0] if keep.sum() > 1 else 1.0
+    steps = np.zeros(s.size - 1)
+    for c in curves:
+        a = np.abs(np.asarray(c))[order]
+        a = a / max(a[keep].max() if keep.any() else a.max(), 1e-300)
+        steps += np.abs(np.diff(a))
+    steps = np.where(keep[1:] & keep[:-1], steps + 0.6 * len(curves) * np.diff(s) / span, 0.0)
+    measure[1:] = np.cumsum(steps)
+    if measure[-1] <= 0:
+        lam_new = np.geomspace(lo, hi, n)
+    else:
+        targets = np.linspace(measure[keep][0], measure[keep][-1], n)
+        lam_new = np.exp(np.interp(targets, measure, s))
+    return np.unique(np.sort(frequency_of_wavelength(lam_new, g)))
+
+
 def run_compare(analysis, mass_cfg, *, n_frequencies: int = 24, workers=None, scheduler=None, callback=None,
-                lambda_range=(1.5, 25.0), backend=None, omega=None) -> Analysis3D:
+                lambda_range=(1.5, 25.0), backend=None, omega=None, prefetch=None) -> Analysis3D:
     """The 3D backend on the strip analysis' hull, mass model and cuts, at
     ``n_frequencies`` frequencies chosen from the strip midpoint M and V2
-    (or at ``omega``, rad/s, when given: e.g. :func:`peak_frequencies`)."""
+    (or at ``omega``, rad/s, when given: e.g. :func:`peak_frequencies`);
+    ``prefetch``: frequencies solved in the same batch for later
+    :meth:`~swath_fe.hydro3d.analysis3d.Analysis3D.at` calls (see
+    :func:`~swath_fe.hydro3d.analysis3d.analyse_3d`)."""
     hull = analysis.hull
     b = overall_beam(hull=hull)
     curves = [analysis.loads.total("crossdeck_midpoint", c) for c in ("M", "V2")]
@@ -42,7 +82,7 @@ def run_compare(analysis, mass_cfg, *, n_frequencies: int = 24, workers=None, sc
         choose_frequencies(analysis.omega, curves, n_frequencies, g=analysis.settings.g, b_overall=b,
                            lambda_range=lambda_range)
     return analyse_3d(hull, analysis.settings, mass_cfg, w, workers=workers, scheduler=scheduler, callback=callback,
-                      cuts=analysis.settings.cuts, ship=analysis.mass, backend=backend)
+                      cuts=analysis.settings.cuts, ship=analysis.mass, backend=backend, prefetch=prefetch)
 
 
 #: The wavelength window of :func:`peak_frequencies`, in units of the strip
@@ -58,8 +98,6 @@ def peak_frequencies(analysis, n: int, *, cut: str = "crossdeck_midpoint", compo
     in log wavelength over ``window`` times the wavelength of the strip peak
     of ``cut``/``component`` (its diffraction peak over 1.5-10 overall beams,
     the 2D gap resonances' bands skipped, as :func:`peak_table` reads it)."""
-    from ..conventions import frequency_of_wavelength
-
     if n < 2:
         raise ValueError(f"[hydro] n_frequencies must be >= 2 for compare_frequencies = 'peak', got {n}")
     b = overall_beam(hull=analysis.hull)

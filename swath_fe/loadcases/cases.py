@@ -266,6 +266,59 @@ def _peak(omega: np.ndarray, mag: np.ndarray, allowed: np.ndarray) -> tuple[floa
     return float(omega[i]), i, False
 
 
+@dataclass(frozen=True)
+class PeakSearch:
+    """Where a cut load's transfer function peaks (what :func:`design_frequency` returns).
+
+    Attributes
+    ----------
+    omega : float, rad/s
+        The peak frequency: the grid maximum refined by a parabola (or the grid point).
+    value : complex, N or N m per m of wave amplitude: the transfer function there, solved exactly
+    grid_index : int, the grid maximum's index
+    refined : bool, whether the parabolic refinement was kept
+    grid : (n,) float, rad/s, the model's grid searched
+    transfer_function : (n,) complex, on the grid
+    excluded : list of dict, the gap resonances whose points were skipped
+    """
+
+    omega: float
+    value: complex
+    grid_index: int
+    refined: bool
+    grid: np.ndarray
+    transfer_function: np.ndarray
+    excluded: list
+
+
+def design_frequency(analysis, *, cut: str = "crossdeck_midpoint", component: str = "M", model: str = "strip",
+                     include_resonances: bool = False,
+                     resonance_half_widths: float = RESONANCE_EXCLUSION_HALF_WIDTHS, analysis_3d=None) -> PeakSearch:
+    """Step 1 and 2 of :func:`design_wave`: the frequency where a cut load peaks and
+    its transfer function there (the level and phase do not change it).
+
+    Parameters as :func:`design_wave`.  A caller that knows the design frequency
+    before the design wave is made (the pipeline's 3D check, which solves it in one
+    batch with its own frequencies) asks here; the answer at the refined frequency
+    is cached by the model, so the design wave does not solve it again.
+    """
+    rm = response_model(analysis, model, analysis_3d)
+    omega = np.asarray(rm.loads.omega, dtype=float)
+    H = rm.loads.total(cut, component)  # raises on an unknown cut
+    mag = np.abs(H)
+    if include_resonances:
+        allowed, excluded = np.ones(omega.size, dtype=bool), []
+    else:
+        allowed, excluded = rm.peak_search_mask(omega, resonance_half_widths)
+    w_d, i_grid, refined = _peak(omega, mag, allowed)
+    X = complex(rm.at([w_d]).loads.total(cut, component)[0]) if refined else complex(H[i_grid])
+    if refined and abs(X) < mag[i_grid]:
+        # The peak is not parabolic at this grid spacing: keep the (exact) grid maximum.
+        LOG.info("design wave: parabolic refinement %.6g rad/s is below the grid maximum; using the grid point", w_d)
+        w_d, X, refined = float(omega[i_grid]), complex(H[i_grid]), False
+    return PeakSearch(float(w_d), X, int(i_grid), bool(refined), omega, H, excluded)
+
+
 def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "M", level: float | None = None,
                 sea_state=None, model: str = "strip", include_resonances: bool = False,
                 resonance_half_widths: float = RESONANCE_EXCLUSION_HALF_WIDTHS, name: str | None = None,
@@ -325,20 +378,10 @@ def design_wave(analysis, *, cut: str = "crossdeck_midpoint", component: str = "
         raise ValueError("give either level or sea_state, not both")
     rm = response_model(analysis, model, analysis_3d)
     model = rm.name
-    loads = rm.loads
-    omega = np.asarray(loads.omega, dtype=float)
-    H = loads.total(cut, component)  # raises on an unknown cut
-    mag = np.abs(H)
-    if include_resonances:
-        allowed, excluded = np.ones(omega.size, dtype=bool), []
-    else:
-        allowed, excluded = rm.peak_search_mask(omega, resonance_half_widths)
-    w_d, i_grid, refined = _peak(omega, mag, allowed)
-    X = complex(rm.at([w_d]).loads.total(cut, component)[0]) if refined else complex(H[i_grid])
-    if refined and abs(X) < mag[i_grid]:
-        # The peak is not parabolic at this grid spacing: keep the (exact) grid maximum.
-        LOG.info("design wave: parabolic refinement %.6g rad/s is below the grid maximum; using the grid point", w_d)
-        w_d, X, refined = float(omega[i_grid]), complex(H[i_grid]), False
+    pk = design_frequency(rm, cut=cut, component=component, include_resonances=include_resonances,
+                          resonance_half_widths=resonance_half_widths)
+    omega, H, mag, excluded = pk.grid, pk.transfer_function, np.abs(pk.transfer_function), pk.excluded
+    w_d, X, i_grid, refined = pk.omega, pk.value, pk.grid_index, pk.refined
     if abs(X) == 0:
         raise ValueError(f"the response {cut}/{component} is zero at its peak frequency {w_d:.6g} rad/s")
     stats = None
@@ -482,6 +525,7 @@ def as_case_list(cases) -> list[WaveCase]:
     return out
 
 
-__all__ = ["WaveCase", "regular_cases", "phase_set", "design_wave", "response_at", "PHASE_DEFINITION",
+__all__ = ["WaveCase", "regular_cases", "phase_set", "design_wave", "design_frequency", "PeakSearch", "response_at",
+           "PHASE_DEFINITION",
            "RESONANCE_EXCLUSION_HALF_WIDTHS", "LOAD_CASE_MODELS", "check_load_case_model",
            "long_term_design_wave", "SteepWaveWarning", "STEEPNESS_LIMIT"]
