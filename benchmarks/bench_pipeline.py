@@ -4,7 +4,7 @@ Each round runs the bundled example once per tree, back to back in fresh
 processes (the baseline first, then this tree), so both see the same load on a
 shared machine.  Per run it prints:
 
-* wall time of the whole run, s;
+* wall time of the whole run (``swath_fe.cli.main``, as the command runs it), s;
 * the strip analysis' share: the wall time of ``swath_fe.analysis.analyse``
   inside the same run (timed by wrapping it, in both trees), and the ratio
   run / analysis (issue 21's target: at most 1.3);
@@ -41,9 +41,10 @@ DEFAULT_BASELINE = "0071909"
 DRIVER = r"""
 import json, resource, sys, time
 t_start = time.perf_counter()
+import swath_fe.cli as C
+if hasattr(C, "single_thread_blas_by_default"):
+    C.single_thread_blas_by_default()  # what the CLI does first (before numpy is imported)
 import swath_fe.analysis as A
-from swath_fe.config import load_config
-from swath_fe.pipeline import run
 spent = {"analysis": 0.0}
 inner = A.analyse
 def timed(*a, **k):
@@ -54,7 +55,9 @@ def timed(*a, **k):
         spent["analysis"] += time.perf_counter() - t
 A.analyse = timed
 t_import = time.perf_counter() - t_start
-res = run(load_config(sys.argv[1]), sys.argv[2])
+code = C.main(["run", sys.argv[1], "--out", sys.argv[2], "--quiet"])
+if code != 0:
+    sys.exit(code)
 wall = time.perf_counter() - t_start
 me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
 import pathlib

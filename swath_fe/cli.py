@@ -518,7 +518,7 @@ def _os_error_text(exc: OSError) -> str:
     return text
 
 
-def _single_thread_blas_here() -> None:
+def single_thread_blas_by_default() -> None:
     """Single-threaded BLAS in this process unless the environment says otherwise:
     its linear algebra is small while single-threaded pool workers use the cores
     (:mod:`swath_fe.procpool`); threaded BLAS only oversubscribes them (SWATH 4's
@@ -542,7 +542,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         Exit status (0, 1, 2 or 130).
     """
-    _single_thread_blas_here()
+    single_thread_blas_by_default()
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     verbose = "-v" in argv or "--verbose" in argv
