@@ -102,6 +102,15 @@ def window_peak(lam_over_b, values, lo, hi, exclude=()):
 PEAK_RANGE_MAX = 10.0  # lambda / B_overall: the diffraction-peak region
 
 
+def gap_exclusions(analysis, b: float) -> list:
+    """(lo, hi) intervals of lambda / ``b`` (m / m) within ten half-widths of
+    each 2D gap resonance of the strip ``analysis``: the strip samples the
+    peak finders skip (:func:`window_peak`'s ``exclude``)."""
+    g = analysis.settings.g
+    return [(wavelength(r.omega + 10 * r.half_width, g) / b, wavelength(max(r.omega - 10 * r.half_width, 1e-9), g) / b)
+            for r in analysis.resonances]
+
+
 def peak_table(analysis, a3: Analysis3D, *, lambda_max: float = PEAK_RANGE_MAX) -> list[dict]:
     """Rows {location, component, strip_peak, strip_lambda_over_b, peak_3d,
     lambda_over_b_3d, ratio} for every cut and component, and for the sway,
@@ -116,12 +125,7 @@ def peak_table(analysis, a3: Analysis3D, *, lambda_max: float = PEAK_RANGE_MAX) 
     lam_s = wavelength(analysis.omega, g) / b
     lam_3 = a3.lambda_over_b
     lo, hi = float(lam_3.min()), min(float(lam_3.max()), float(lambda_max))
-    excl = []
-    for r in analysis.resonances:
-        w0, hw = r.omega, r.half_width
-        l1 = wavelength(w0 + 10 * hw, g) / b
-        l2 = wavelength(max(w0 - 10 * hw, 1e-9), g) / b
-        excl.append((l1, l2))
+    excl = gap_exclusions(analysis, b)
     rows = []
 
     def add(loc, comp, hs, h3):
@@ -311,8 +315,14 @@ def modelling_error_block(analysis, a3, design: dict | None = None) -> dict:
     strip / 3D ratio of the peaks (each its own model's peak over the 3D
     wavelengths up to :data:`PEAK_RANGE_MAX` overall beams, :func:`peak_table`;
     None, with ``peak_in_range`` false, where either maximum lies at an end
-    of those wavelengths, e.g. a V3 peak at the heave resonance outside a
-    ``compare_frequencies = "peak"`` window)
+    of those wavelengths, or where the strip peak over the whole diffraction
+    range, 1.5-10 overall beams, lies outside them, e.g. a V3 peak at the
+    heave resonance outside a ``compare_frequencies = "peak"`` window).
+    ``ratio_taken`` says where the load's ratio was taken: 'peak' (both
+    peaks inside the 3D wavelengths), 'nearest_3d' (the ratio of the two
+    models at the 3D frequency nearest the strip peak, ``ratio_nearest_3d``
+    at ``nearest_3d_wavelength`` m, the strip model solved there exactly) or
+    'none' (no strip peak over 1.5-10 overall beams);
     and of the transfer functions at the design wave's frequency (both models
     solved there exactly: :meth:`Analysis.at` and :meth:`Analysis3D.at`),
     and which model the design wave came from.  Without one: that the strip
@@ -337,7 +347,11 @@ def modelling_error_block(analysis, a3, design: dict | None = None) -> dict:
                         "([hydro] compare = true runs one; compare_frequencies = \"peak\" makes it cheap); "
                         + MEASURED_RANGE}
     rows = {(r["location"], r["component"]): r for r in peak_table(analysis, a3)}
-    lo, hi = float(a3.lambda_over_b.min()), min(float(a3.lambda_over_b.max()), PEAK_RANGE_MAX)
+    lam_3 = a3.lambda_over_b
+    lo, hi = float(lam_3.min()), min(float(lam_3.max()), PEAK_RANGE_MAX)
+    g = analysis.settings.g
+    lam_s = wavelength(analysis.omega, g) / a3.b_overall
+    excl = gap_exclusions(analysis, a3.b_overall)
 
     def inside(v):
         # a maximum at an end of the 3D wavelengths is that end's value, not a peak
@@ -347,15 +361,37 @@ def modelling_error_block(analysis, a3, design: dict | None = None) -> dict:
     if dw is not None:
         at_s = analysis.at([dw["omega"]]).loads
         at_3 = a3.at([dw["omega"]]).loads
+    # each load's strip peak over the whole diffraction range (1.5-10 overall
+    # beams, the strip grid), not only inside the 3D window: the window's
+    # largest strip sample is not the peak when the peak lies beyond an end
+    # (a strip sample can lie more than EDGE inside the end)
+    full = {(c.name, k): window_peak(lam_s, analysis.loads.total(c.name, k), 1.5, PEAK_RANGE_MAX, excl)[1]
+            for c in a3.loads.cuts for k in COMPONENTS}
+    nearest = {key: int(np.argmin(np.abs(np.log(lam_3 / v)))) for key, v in full.items() if math.isfinite(v)}
+    # the strip model solved exactly at those 3D frequencies (no interpolation on the strip grid)
+    need = sorted(set(nearest.values()))
+    near_loads = analysis.at(a3.omega[need]).loads if need else None
     loads = []
     for cut in a3.loads.cuts:
         for comp in COMPONENTS:
-            r = rows[(cut.name, comp)]
-            both = inside(r["strip_lambda_over_b"]) and inside(r["lambda_over_b_3d"])
+            key = (cut.name, comp)
+            r = rows[key]
+            both = inside(full[key]) and inside(r["strip_lambda_over_b"]) and inside(r["lambda_over_b_3d"])
             entry = {"location": cut.name, "component": comp,
                      "ratio_at_peak": _finite(r["ratio"]) if both else None, "peak_in_range": bool(both),
                      "strip_lambda_over_b": _finite(r["strip_lambda_over_b"]),
-                     "lambda_over_b_3d": _finite(r["lambda_over_b_3d"]), "ratio_at_design_wave": None}
+                     "lambda_over_b_3d": _finite(r["lambda_over_b_3d"]), "ratio_at_design_wave": None,
+                     "strip_peak_lambda_over_b": _finite(full[key]),
+                     "ratio_taken": "peak" if both else ("nearest_3d" if key in nearest else "none"),
+                     "ratio_nearest_3d": None, "nearest_3d_lambda_over_b": None, "nearest_3d_wavelength": None}
+            if not both and key in nearest:
+                k = nearest[key]
+                i = need.index(k)
+                h3 = abs(complex(a3.loads.total(cut.name, comp)[k]))
+                hs = abs(complex(near_loads.total(cut.name, comp)[i]))
+                entry.update(ratio_nearest_3d=_finite(hs / h3) if h3 > 0 else None,
+                             nearest_3d_lambda_over_b=float(lam_3[k]),
+                             nearest_3d_wavelength=float(wavelength(a3.omega[k], g)))
             if at_s is not None:
                 h3 = abs(complex(at_3.total(cut.name, comp)[0]))
                 entry["ratio_at_design_wave"] = _finite(abs(complex(at_s.total(cut.name, comp)[0])) / h3) \
@@ -388,12 +424,27 @@ def modelling_error_lines(block: dict) -> list[str]:
     lo, hi = block["lambda_over_b_3d"]
     out.append(f"modelling error (strip / 3D, {block['backend']} at {block['n_frequencies_3d']} frequencies, "
                f"lambda/B_overall {lo:.2f}-{hi:.2f}, {block['seconds_3d']:.0f} s): "
-               + "; ".join(f"{r['location']} {r['component']} "
-                           + (f"{_fmt(r['ratio_at_peak'])} at the peak" if r["peak_in_range"] else
-                              "peak outside the 3D wavelengths")
+               + "; ".join(f"{r['location']} {r['component']} " + ratio_where(r)
                            + (f", {_fmt(r['ratio_at_design_wave'])} at the design wave"
                               if r["ratio_at_design_wave"] is not None else "")
                            for r in block["loads"]))
+    return out
+
+
+def ratio_where(r: dict) -> str:
+    """Where one load's strip / 3D ratio of a ``modelling_error`` block was
+    taken, as text: "0.912 at the peak", "peak outside the 3D window (strip
+    peak at lambda/B 3.1); 1.05 at the nearest 3D frequency, lambda 98.2 m
+    (lambda/B 2.73)", or "peak outside the 3D window" alone."""
+    if r.get("peak_in_range"):
+        return f"{_fmt(r['ratio_at_peak'])} at the peak"
+    out = "peak outside the 3D window"
+    lam_p = r.get("strip_peak_lambda_over_b")
+    if lam_p is not None:
+        out += f" (strip peak at lambda/B {lam_p:.3g})"
+    if r.get("nearest_3d_wavelength") is not None:
+        out += (f"; {_fmt(r['ratio_nearest_3d'])} at the nearest 3D frequency, lambda "
+                f"{r['nearest_3d_wavelength']:.1f} m (lambda/B {r['nearest_3d_lambda_over_b']:.3g})")
     return out
 
 
@@ -414,12 +465,12 @@ def modelling_error_section(block: dict) -> tuple[str, str]:
     if not block["measured"]:
         return ("Modelling error", head + f"<p>{_html.escape(block['note'])}.</p>")
     rows = "".join(f"<tr><td>{_html.escape(r['location'])}</td><td>{r['component']}</td>"
-                   f"<td>{_fmt(r['ratio_at_peak'])}</td><td>{_fmt(r['ratio_at_design_wave'])}</td></tr>"
+                   f"<td>{_html.escape(ratio_where(r))}</td><td>{_fmt(r['ratio_at_design_wave'])}</td></tr>"
                    for r in block["loads"])
     lo, hi = block["lambda_over_b_3d"]
     return ("Modelling error: strip theory against 3D",
             head + f"<p>Strip / 3D ({_html.escape(block['backend'])}, {block['n_frequencies_3d']} frequencies over "
             f"&lambda;/B<sub>overall</sub> = {lo:.2f}-{hi:.2f}, {block['seconds_3d']:.0f} s). The discretisation "
             "error estimates of the strip result do not include this; see docs/guide/strip_vs_3d.md.</p>"
-            "<table><tr><th>location</th><th>component</th><th>strip / 3D at the peaks</th>"
+            "<table><tr><th>location</th><th>component</th><th>strip / 3D: at the peaks, or where</th>"
             "<th>strip / 3D at the design wave</th></tr>" + rows + "</table>")
