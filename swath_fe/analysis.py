@@ -609,10 +609,14 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
     (issue 25, tests/test_error_estimate.py): for the cut loads, sway, heave
     and roll the actual error is below e at 99.5 % of the judged points on
     SWATH 4 and 99.9 % on the short-strut SWATH, with e a median 3.7 and 2.8
-    times the actual error (it was 15-40 times with e_f).  NOT for pitch and
-    yaw on the short-strut hull, whose two levels are not in the asymptotic
-    range there (observed order about 3): yaw is honest at 8.6 % of its
-    points, pitch at 62 %; SWATH 4's pitch and yaw are honest at 100 / 91 %.
+    times the actual error (it was 15-40 times with e_f).
+
+    The strip pitch and yaw (:data:`MOMENT_MODES`) are fore-aft moments in
+    beam seas, whose level difference does not bound their error (with e
+    above, yaw was honest at 8.6 % of the short-strut hull's points): theirs
+    is :func:`moment_mode_errors`, honest at 100 / 98.9 % (pitch / yaw) of
+    SWATH 4's points and 100 / 100 % of the short-strut hull's, a median
+    3.9 / 2.6 and 3.7 / 3.2 times the actual error.
 
     Returns
     -------
@@ -666,7 +670,15 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
 
     sc = extrapolant_scale(np.min([s.richardson_weight for s in uniq], axis=0))
     sc2 = extrapolant_scale(strips.solutions[rep].richardson_weight)
-    return (replace(motions, rao_error=rao_err(motions, mf, mc, fac, sc)),
+    mot_err = rao_err(motions, mf, mc, fac, sc)
+    if stations is not None and motions.model == "strip":
+        # pitch and yaw in beam seas: fore-aft cancellations, whose level
+        # difference does not bound their error (moment_mode_errors)
+        mom = moment_mode_errors(strips, motions, stations)
+        for j, mode in enumerate(motions.modes):
+            if mode in MOMENT_MODES:
+                mot_err[:, j] = mom[:, j]
+    return (replace(motions, rao_error=mot_err),
             replace(loads, integrated_error=load_err(loads, lf, lc, fac, sc)),
             replace(motions_2d, rao_error=rao_err(motions_2d, m2f, m2c, fac2, sc2)),
             replace(loads_2d, integrated_error=load_err(loads_2d, l2f, l2c, fac2, sc2)))
@@ -681,6 +693,75 @@ EXTRAPOLANT_ERROR_SCALE = 0.2
 #: Froude-Krylov and hydrostatic quadratures, which converge faster than the
 #: panel h^2 law; the 4x-panel reference's own error).
 ERROR_FLOOR = 1e-4
+
+
+#: The strip motions that are fore-aft moments of the section forces in beam
+#: seas (their net is a small difference of large contributions, issue 25):
+#: their estimate is :func:`moment_mode_errors`.
+MOMENT_MODES = ("pitch", "yaw")
+#: The extrapolated result's error of a fore-aft moment per unit of the
+#: per-run estimate of :func:`moment_mode_errors` (issue 25): measured against
+#: 4x panels on SWATH 4 and on the short-strut SWATH
+#: (tests/test_error_estimate.py, slow; docs/guide/error_estimate.md).
+MOMENT_RUN_FACTOR = 0.35
+
+
+def topology_runs(stations) -> np.ndarray:
+    """(n_st,) int: the index of each station's run, a maximal sequence of
+    neighbouring stations of one section topology (waterline-piercing, with
+    a strut, or fully submerged), numbered from 0 along x."""
+    pierce = np.array([float(st.waterline_breadth) > 0.0 for st in stations])
+    return np.concatenate([[0], np.cumsum(pierce[1:] != pierce[:-1])]).astype(int) if pierce.size else \
+        np.zeros(0, dtype=int)
+
+
+def moment_mode_errors(strips, motions, stations) -> np.ndarray:
+    """(n_omega, n_modes) float: the discretisation-error estimate of the
+    strip motions for the fore-aft moments (used for :data:`MOMENT_MODES`).
+
+    The motions solve Z R = F (5 x 5, modes 2-6), with Z and F strip sums
+    over the stations.  A change of the section coefficients changes them by
+
+        dR = Z^-1 sum_s dx_s T_s^T [dF_s + (w^2 dA_s + i w dB_s) T_s R]
+
+    (linear, exact to first order; T_s = :func:`~swath_fe.motions.transfer_matrix`
+    at x_s).  Per station the term in brackets is evaluated with the
+    station's level difference (fine - coarse) times its two-level factor
+    f(w) s(w) (:func:`~swath_fe.hydro.richardson.error_factor`,
+    :func:`extrapolant_scale`): its extrapolated coefficients' error scale.
+    For pitch and yaw the signed sum over all stations cancels fore against
+    aft, as the moments themselves do, and the extrapolant's residual does
+    not cancel the same way.  Within a run of one section topology
+    (:func:`topology_runs`) the residual follows the level difference; between
+    runs (strut against no strut) it does not.  So the contributions are
+    summed signed within each run and by magnitude over the runs:
+
+        e = MOMENT_RUN_FACTOR sum_runs |Z^-1 sum_{s in run} (...)|.
+
+    Z is the motions' own (with the viscous damping).  Returns zeros for
+    single-level solutions.
+    """
+    from .hydro.richardson import error_factor
+    from .motions import impedance, transfer_matrix
+
+    w = np.asarray(motions.omega, dtype=float)
+    out = np.zeros((w.size, len(motions.modes)))
+    if not strips.extrapolated:
+        return out
+    Z = impedance(w, motions.mass_matrix, motions.added_mass, motions.damping, motions.restoring)
+    R = motions.rao
+    runs = topology_runs(stations)
+    acc = np.zeros((runs.max() + 1 if runs.size else 0, w.size, len(motions.modes)), dtype=complex)
+    w2 = (w**2)[:, None, None]
+    for x, dx, sol, run in zip(strips.x, strips.dx, strips.solutions, runs):
+        coarse, fine = sol.levels
+        scale = (error_factor(sol.richardson_weight) * extrapolant_scale(sol.richardson_weight))[:, None]
+        T = transfer_matrix(float(x))
+        d_z = -w2 * (fine.added_mass - coarse.added_mass) - 1j * w[:, None, None] * (fine.damping - coarse.damping)
+        r3 = (fine.excitation - coarse.excitation) - np.einsum("wab,wb->wa", d_z, R @ T.T)  # (n_omega, 3)
+        acc[run] += float(dx) * (scale * r3) @ T
+    dR = np.linalg.solve(Z[None], acc[..., None])[..., 0]  # (n_runs, n_omega, 5)
+    return MOMENT_RUN_FACTOR * np.abs(dR).sum(axis=0)
 
 
 def extrapolant_scale(weight) -> np.ndarray:

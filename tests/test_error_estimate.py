@@ -17,8 +17,14 @@ fine level, and the floor 1e-4 of the response's largest value.
   1.7 overall beams, 3 % from the gap resonances; the motion resonances
   included) and for every cut load and the sway, heave and roll: the actual
   error is at or below e at >= 99 % of the points, and the median of
-  e / actual is <= 4.  Pitch and yaw are judged and printed but not asserted
-  (NOT_ASSERTED: no two-level estimate bounds them on the short-strut SWATH).
+  e / actual is <= 4 (their figures as before this estimate of pitch and yaw).
+* Pitch and yaw (fore-aft moments in beam seas; swath_fe.analysis.moment_mode_errors):
+  its definition recomputed from the levels with its constants written out,
+  and the first-order change it rests on against the two levels' own
+  motions (default suite); against the stored 4x run of SWATH 4 where it is
+  tightest (default suite: halving it fails); honest at >= 98.5 % of the
+  points each (SWATH 4's yaw misses one of its 88) and median e / actual <= 4
+  on both hulls, and every response pooled honest at >= 99 % with median <= 4 (slow).
 """
 
 import json
@@ -70,6 +76,8 @@ def test_estimate_is_its_definition_against_the_levels():
     long_ = a.wavelength > 1.7 * overall_beam(a.stations)
     assert long_.all()  # on these frequencies; see test_floor_ignores_the_short_waves
     for name, (x, e) in _responses(a).items():
+        if name in MOMENT_MODES:
+            continue  # their own definition: test_moment_mode_estimate_is_its_definition
         floor = 1e-4 * np.abs(x[long_]).max()
         # the constants written out: 0.2 times the fine level's estimate (the larger of
         # the Richardson term |R_f - R_c| / 3 and the change |R_x - R_f| the extrapolation made)
@@ -80,13 +88,97 @@ def test_estimate_is_its_definition_against_the_levels():
     assert (EXTRAPOLANT_ERROR_SCALE, ERROR_FLOOR) == (0.2, 1e-4)
 
 
-#: Pitch and yaw in beam seas are fore-aft cancellations (on SWATH 4 the sum of
-#: |x f2| dx is about 250 times the yaw moment): their panel levels are not
-#: in the asymptotic range at the default panelling, so their level difference
-#: does not bound their error.  On the short-strut SWATH the yaw error (2.7 % at
-#: worst) is a median 2 times the whole level difference |R_x - R_f|, so no
-#: factor on it is honest there; they are judged and printed, not asserted.
-NOT_ASSERTED = ("motion/pitch", "motion/yaw")
+#: The strip motions whose estimate is swath_fe.analysis.moment_mode_errors
+#: (fore-aft moments in beam seas), not the two-level one.
+MOMENT_MODES = ("motion/pitch", "motion/yaw")
+
+
+def test_moment_mode_estimate_is_its_definition():
+    # Pitch and yaw (swath_fe.analysis.moment_mode_errors), recomputed here
+    # from the stations' two panel levels, with its constants written out:
+    # per station the level difference (fine - coarse) of F, A and B, times
+    # f(w) s(w) = (1/3)(0.2) = 1/15 where the station's levels are asymptotic
+    # (w = 1), carried through the motions' own Z; summed signed within each
+    # run of stations of one topology (waterline-piercing or submerged) and by
+    # magnitude over the runs, times 0.35.  (Halving the estimate fails here.)
+    from swath_fe.config import load_example
+    from swath_fe.motions import impedance, transfer_matrix
+
+    hull, s, m, _ = load_example(ROOT / "examples" / "swath4.toml", omega=np.linspace(0.25, 1.0, 7), adapt=False,
+                                 workers=1, n_stations=12)
+    a = analyse(hull, s, m)
+    mot, st = a.motions, a.strips_undamped
+    pierce = [float(x.waterline_breadth) > 0 for x in a.stations]
+    run, runs = 0, []
+    for i, p in enumerate(pierce):
+        run += int(i > 0 and p != pierce[i - 1])
+        runs.append(run)
+    assert run >= 2  # SWATH 4: submerged bow, the strut, submerged stern
+    w = mot.omega
+    Z = impedance(w, mot.mass_matrix, mot.added_mass, mot.damping, mot.restoring)
+    per_run = np.zeros((run + 1, w.size, 5), dtype=complex)
+    for x, dx, sol, r in zip(st.x, st.dx, st.solutions, runs):
+        c, f = sol.levels
+        T = transfer_matrix(x)
+        dz = -(w**2)[:, None, None] * (f.added_mass - c.added_mass) - 1j * w[:, None, None] * (f.damping - c.damping)
+        g = dx * ((f.excitation - c.excitation) - np.einsum("wab,wb->wa", dz, mot.rao @ T.T)) @ T
+        per_run[r] += g / 15.0
+    want = 0.35 * np.abs(np.linalg.solve(Z[None], per_run[..., None])[..., 0]).sum(axis=0)
+    asym = np.all([sol.richardson_weight >= 1.0 for sol in st.solutions], axis=0)
+    assert asym.sum() >= 5
+    for mode in ("pitch", "yaw"):
+        j = mot.modes.index(mode)
+        assert np.allclose(mot.error(mode)[asym], want[asym, j], rtol=1e-9, atol=0), mode
+    # The linearisation it rests on: Z^-1 sum_s dx T^T [dF + (w^2 dA + i w dB) T R]
+    # is the difference of the two levels' own motions to first order.  Checked
+    # on the potential-flow motions (solve_strip, no viscous damping: each
+    # level's viscous damping is linearised at its own amplitude, which the
+    # first-order formula holds fixed).
+    from swath_fe.motions import solve_strip
+
+    vzb = a.hydrostatics.volume * a.hydrostatics.vcb
+    m_x, m_c, m_f = (solve_strip(q, a.mass, volume_zb=vzb) for q in (st, st.level(0), st.level(1)))
+    Zu = impedance(w, m_x.mass_matrix, m_x.added_mass, m_x.damping, m_x.restoring)
+    g = 0
+    for x, dx, sol in zip(st.x, st.dx, st.solutions):
+        c, f = sol.levels
+        T = transfer_matrix(x)
+        dz = -(w**2)[:, None, None] * (f.added_mass - c.added_mass) - 1j * w[:, None, None] * (f.damping - c.damping)
+        g = g + dx * ((f.excitation - c.excitation) - np.einsum("wab,wb->wa", dz, m_x.rao @ T.T)) @ T
+    d_lin = np.linalg.solve(Zu, g[..., None])[..., 0]
+    d = m_f.rao - m_c.rao
+    # away from the motion resonances (10 % in frequency), where the levels'
+    # undamped poles are apart by more than the linear change (at the heave
+    # resonance, 158 m here, the first-order change is 44 % off)
+    away = np.all([np.abs(w / r.omega - 1) > 0.1 for r in a.motion_resonances], axis=0)
+    assert away.sum() >= 5
+    for j, mode in enumerate(mot.modes):
+        assert np.all(np.abs(d_lin[away, j] - d[away, j]) <= 0.05 * np.abs(d[away, j])), mode
+
+
+def test_moment_mode_estimate_bounds_the_4x_run_where_it_is_tightest():
+    # Against the stored 4x-panel run of SWATH 4 (tests/reference/swath4_4x.json)
+    # at the four reference frequencies where the estimate is tightest:
+    # pitch at the pitch resonance (389 and 376 m, estimate 1.1 times the actual
+    # error) and yaw beyond the roll resonance (614 and 611 m, 1.3 times), as
+    # measured over all 88 (docs/guide/error_estimate.md).  The default run
+    # evaluated at a frequency is the default run there.  The estimate bounds
+    # the actual error and is within 2 times of it (halving it fails).
+    import hashlib
+
+    from swath_fe.config import load_example
+
+    doc = json.loads(SWATH4_REF.read_text())
+    idx = [6, 7, 36, 37]
+    hull, settings, mass, cfg = load_example(ROOT / "examples" / "swath4.toml", workers=1)
+    assert hashlib.sha256((ROOT / "examples" / cfg["hull"]["file"]).read_bytes()).hexdigest() == doc["hull_sha256"]
+    a = analyse(hull, replace(settings, omega=np.asarray(doc["omega"])[idx]), mass)
+    for mode, pick in (("yaw", [0, 1]), ("pitch", [2, 3])):
+        r = doc["responses"][f"motion/{mode}"]
+        ref = (np.asarray(r["real"]) + 1j * np.asarray(r["imag"]))[idx]
+        actual = np.abs(a.motions[mode] - ref)[pick]
+        e = a.motions.error(mode)[pick]
+        assert np.all(actual <= e) and np.all(e <= 2.0 * actual), (mode, actual, e)
 
 
 def test_floor_ignores_the_short_waves():
@@ -106,6 +198,8 @@ def test_floor_ignores_the_short_waves():
     assert 0 < long_.sum() < long_.size
     w = np.min([sol.richardson_weight for sol in a.strips_undamped.solutions], axis=0)
     for name, (x, e) in _responses(a).items():
+        if name in MOMENT_MODES:
+            continue
         ef = np.maximum(np.abs(fine[name] - coarse[name]) / 3.0, np.abs(x - fine[name]))
         want = (0.2 * w + 1 - w) * ef + 1e-4 * np.abs(x[long_]).max()
         assert np.allclose(e, want, rtol=1e-6, atol=0), name
@@ -146,10 +240,7 @@ def test_estimate_is_honest_and_useful_on_swath4_and_a_short_strut_swath():
     assert hashlib.sha256((ROOT / "examples" / cfg["hull"]["file"]).read_bytes()).hexdigest() == doc["hull_sha256"]
     a = analyse(hull, replace(settings, omega=np.asarray(doc["omega"])), mass)
     ref = {k: np.asarray(v["real"]) + 1j * np.asarray(v["imag"]) for k, v in doc["responses"].items()}
-    _figures("SWATH 4, every response", *_judge(a, ref))
-    for name in NOT_ASSERTED:
-        _figures(f"SWATH 4, {name}", *_judge(a, {name: ref[name]}, skip=set(ref) - {name}))
-    h4, u4 = _figures("SWATH 4, loads, sway, heave, roll", *_judge(a, ref, NOT_ASSERTED))
+    swath4 = _judge_all("SWATH 4", a, ref)
 
     # the short-strut SWATH: its default run, then 4x panels on its judged
     # frequencies (every k-th, at most 36, and all within three half-widths of
@@ -164,9 +255,21 @@ def test_estimate_is_honest_and_useful_on_swath4_and_a_short_strut_swath():
     a = analyse(hull, replace(settings, omega=omega), mass)
     fine = analyse(hull, replace(settings, n_panels=4 * settings.n_panels, omega=omega), mass)
     ref = {k: v for k, (v, _) in _responses(fine).items()}
-    _figures("short-strut SWATH, every response", *_judge(a, ref))
-    for name in NOT_ASSERTED:
-        _figures(f"short-strut SWATH, {name}", *_judge(a, {name: ref[name]}, skip=set(ref) - {name}))
-    hs, us = _figures("short-strut SWATH, loads, sway, heave, roll", *_judge(a, ref, NOT_ASSERTED))
-    assert h4 >= 0.99 and hs >= 0.99, (h4, hs)
-    assert u4 <= 4.0 and us <= 4.0, (u4, us)
+    short = _judge_all("short-strut SWATH", a, ref)
+    for label, figs in (("SWATH 4", swath4), ("short-strut SWATH", short)):
+        for group, (honest, useful) in figs.items():
+            # pitch and yaw alone: 98.5 %, so that SWATH 4's yaw may miss one
+            # point of its 88 (52.6 m, 1.9 overall beams: 0.58 % against 0.19 %)
+            assert honest >= (0.985 if group in MOMENT_MODES else 0.99), (label, group, honest)
+            assert useful <= 4.0, (label, group, useful)
+
+
+def _judge_all(label, a, ref):
+    """Print the figures of every response, pooled and alone; return
+    {'every response', 'loads, sway, heave, roll', 'motion/pitch',
+    'motion/yaw'} -> (honest fraction, median estimate / actual)."""
+    alone = {name: _figures(f"{label}, {name}", *_judge(a, {name: ref[name]}, skip=set(ref) - {name})) for name in ref}
+    out = {"every response": _figures(f"{label}, every response", *_judge(a, ref)),
+           "loads, sway, heave, roll": _figures(f"{label}, loads, sway, heave, roll", *_judge(a, ref, MOMENT_MODES))}
+    out.update({name: alone[name] for name in MOMENT_MODES})
+    return out
