@@ -614,9 +614,10 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
     The strip pitch and yaw (:data:`MOMENT_MODES`) are fore-aft moments in
     beam seas, whose level difference does not bound their error (with e
     above, yaw was honest at 8.6 % of the short-strut hull's points): theirs
-    is :func:`moment_mode_errors`, honest at 100 / 98.9 % (pitch / yaw) of
-    SWATH 4's points and 100 / 100 % of the short-strut hull's, a median
-    3.9 / 2.6 and 3.7 / 3.2 times the actual error.
+    is the larger of e and :func:`moment_mode_errors`, honest at
+    100 / 98.9 % (pitch / yaw) of the judged points of SWATH 4 and of the
+    short-strut hull, a median 3.95 / 3.12 and 3.66 / 3.18 times the actual
+    error.
 
     Returns
     -------
@@ -673,11 +674,13 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
     mot_err = rao_err(motions, mf, mc, fac, sc)
     if stations is not None and motions.model == "strip":
         # pitch and yaw in beam seas: fore-aft cancellations, whose level
-        # difference does not bound their error (moment_mode_errors)
+        # difference does not bound their error (moment_mode_errors); never
+        # below the two-level estimate (a hull of one section topology has
+        # one run, where the run sum is the cancelling signed sum itself)
         mom = moment_mode_errors(strips, motions, stations)
         for j, mode in enumerate(motions.modes):
             if mode in MOMENT_MODES:
-                mot_err[:, j] = mom[:, j]
+                mot_err[:, j] = np.maximum(mot_err[:, j], mom[:, j])
     return (replace(motions, rao_error=mot_err),
             replace(loads, integrated_error=load_err(loads, lf, lc, fac, sc)),
             replace(motions_2d, rao_error=rao_err(motions_2d, m2f, m2c, fac2, sc2)),
@@ -703,7 +706,7 @@ MOMENT_MODES = ("pitch", "yaw")
 #: per-run estimate of :func:`moment_mode_errors` (issue 25): measured against
 #: 4x panels on SWATH 4 and on the short-strut SWATH
 #: (tests/test_error_estimate.py, slow; docs/guide/error_estimate.md).
-MOMENT_RUN_FACTOR = 0.35
+MOMENT_RUN_FACTOR = 0.345
 
 
 def topology_runs(stations) -> np.ndarray:
@@ -738,7 +741,8 @@ def moment_mode_errors(strips, motions, stations) -> np.ndarray:
 
         e = MOMENT_RUN_FACTOR sum_runs |Z^-1 sum_{s in run} (...)|.
 
-    Z is the motions' own (with the viscous damping).  Returns zeros for
+    (:func:`discretisation_errors` takes the larger of this and the
+    two-level estimate.)  Z is the motions' own (with the viscous damping).  Returns zeros for
     single-level solutions.
     """
     from .hydro.richardson import error_factor

@@ -22,8 +22,9 @@ fine level, and the floor 1e-4 of the response's largest value.
   its definition recomputed from the levels with its constants written out,
   and the first-order change it rests on against the two levels' own
   motions (default suite); against the stored 4x run of SWATH 4 where it is
-  tightest (default suite: halving it fails); honest at >= 98.5 % of the
-  points each (SWATH 4's yaw misses one of its 88) and median e / actual <= 4
+  tightest and on a stored 4x run of the short-strut SWATH (default suite:
+  halving the run sum fails both); honest at >= 98.5 % of the
+  points each (the yaw misses one point on each hull) and median e / actual <= 4
   on both hulls, and every response pooled honest at >= 99 % with median <= 4 (slow).
 """
 
@@ -100,7 +101,8 @@ def test_moment_mode_estimate_is_its_definition():
     # f(w) s(w) = (1/3)(0.2) = 1/15 where the station's levels are asymptotic
     # (w = 1), carried through the motions' own Z; summed signed within each
     # run of stations of one topology (waterline-piercing or submerged) and by
-    # magnitude over the runs, times 0.35.  (Halving the estimate fails here.)
+    # magnitude over the runs, times 0.345; the larger of that and the
+    # two-level estimate.  (Halving the run sum fails here.)
     from swath_fe.config import load_example
     from swath_fe.motions import impedance, transfer_matrix
 
@@ -123,12 +125,20 @@ def test_moment_mode_estimate_is_its_definition():
         dz = -(w**2)[:, None, None] * (f.added_mass - c.added_mass) - 1j * w[:, None, None] * (f.damping - c.damping)
         g = dx * ((f.excitation - c.excitation) - np.einsum("wab,wb->wa", dz, mot.rao @ T.T)) @ T
         per_run[r] += g / 15.0
-    want = 0.35 * np.abs(np.linalg.solve(Z[None], per_run[..., None])[..., 0]).sum(axis=0)
+    runs_sum = 0.345 * np.abs(np.linalg.solve(Z[None], per_run[..., None])[..., 0]).sum(axis=0)
     asym = np.all([sol.richardson_weight >= 1.0 for sol in st.solutions], axis=0)
     assert asym.sum() >= 5
+    # never below the two-level estimate of the other responses (1/15 of the
+    # level difference, 0.2 of the extrapolation's change, the floor)
+    coarse, fine = _level_responses(a, 0), _level_responses(a, 1)
     for mode in ("pitch", "yaw"):
         j = mot.modes.index(mode)
-        assert np.allclose(mot.error(mode)[asym], want[asym, j], rtol=1e-9, atol=0), mode
+        x = mot[mode]
+        two = 0.2 * np.maximum(np.abs(fine[f"motion/{mode}"] - coarse[f"motion/{mode}"]) / 3.0,
+                               np.abs(x - fine[f"motion/{mode}"])) + 1e-4 * np.abs(x).max()
+        want = np.maximum(two, runs_sum[:, j])
+        assert np.allclose(mot.error(mode)[asym], want[asym], rtol=1e-9, atol=0), mode
+        assert np.any(runs_sum[asym, j] > 1.05 * two[asym]), mode  # the run sum decides somewhere
     # The linearisation it rests on: Z^-1 sum_s dx T^T [dF + (w^2 dA + i w dB) T R]
     # is the difference of the two levels' own motions to first order.  Checked
     # on the potential-flow motions (solve_strip, no viscous damping: each
@@ -156,17 +166,29 @@ def test_moment_mode_estimate_is_its_definition():
         assert np.all(np.abs(d_lin[away, j] - d[away, j]) <= 0.05 * np.abs(d[away, j])), mode
 
 
-def test_moment_mode_estimate_bounds_the_4x_run_where_it_is_tightest():
-    # Against the stored 4x-panel run of SWATH 4 (tests/reference/swath4_4x.json)
-    # at the four reference frequencies where the estimate is tightest:
-    # pitch at the pitch resonance (389 and 376 m, estimate 1.1 times the actual
-    # error) and yaw beyond the roll resonance (614 and 611 m, 1.3 times), as
-    # measured over all 88 (docs/guide/error_estimate.md).  The default run
-    # evaluated at a frequency is the default run there.  The estimate bounds
-    # the actual error and is within 2 times of it (halving it fails).
+def test_moment_mode_estimate_bounds_the_4x_runs_where_it_is_tightest():
+    # Against 4x panels where the pitch and yaw estimate is tightest, as
+    # measured over the slow test's points (docs/guide/error_estimate.md):
+    # the short-strut SWATH (tests/reference/short_strut_4x.json: pitch at 285 m,
+    # yaw at 102-112 m, where the run sum decides the estimate, 1.1-1.75 times
+    # the actual error: halving it fails here) and SWATH 4
+    # (tests/reference/swath4_4x.json: pitch at its resonance, 376-389 m, yaw
+    # beyond the roll resonance, 611-614 m).  The default run evaluated at a
+    # frequency is the default run there.
     import hashlib
 
     from swath_fe.config import load_example
+
+    from helpers_short_strut import short_strut_case
+
+    doc = json.loads((ROOT / "tests" / "reference" / "short_strut_4x.json").read_text())
+    hull, settings, mass = short_strut_case(workers=1)
+    a = analyse(hull, replace(settings, omega=np.asarray(doc["omega"])), mass)
+    for mode, pick in (("pitch", [0, 1]), ("yaw", [2, 3, 4])):
+        r = doc["motions"][mode]
+        actual = np.abs(a.motions[mode] - (np.asarray(r["real"]) + 1j * np.asarray(r["imag"])))[pick]
+        e = a.motions.error(mode)[pick]
+        assert np.all(actual <= e) and np.all(e <= 2.0 * actual), ("short-strut", mode, actual, e)
 
     doc = json.loads(SWATH4_REF.read_text())
     idx = [6, 7, 36, 37]
@@ -178,7 +200,7 @@ def test_moment_mode_estimate_bounds_the_4x_run_where_it_is_tightest():
         ref = (np.asarray(r["real"]) + 1j * np.asarray(r["imag"]))[idx]
         actual = np.abs(a.motions[mode] - ref)[pick]
         e = a.motions.error(mode)[pick]
-        assert np.all(actual <= e) and np.all(e <= 2.0 * actual), (mode, actual, e)
+        assert np.all(actual <= e) and np.all(e <= 2.0 * actual), ("SWATH 4", mode, actual, e)
 
 
 def test_floor_ignores_the_short_waves():
@@ -258,8 +280,9 @@ def test_estimate_is_honest_and_useful_on_swath4_and_a_short_strut_swath():
     short = _judge_all("short-strut SWATH", a, ref)
     for label, figs in (("SWATH 4", swath4), ("short-strut SWATH", short)):
         for group, (honest, useful) in figs.items():
-            # pitch and yaw alone: 98.5 %, so that SWATH 4's yaw may miss one
-            # point of its 88 (52.6 m, 1.9 overall beams: 0.58 % against 0.19 %)
+            # pitch and yaw alone: 98.5 %, so that the yaw may miss one point
+            # of its 88-89 (measured: SWATH 4 at 52.6 m, 1.9 overall beams, 0.58 %
+            # against 0.38 %; the short-strut SWATH at 298 m, 0.44 % against 0.44 %)
             assert honest >= (0.985 if group in MOMENT_MODES else 0.99), (label, group, honest)
             assert useful <= 4.0, (label, group, useful)
 
