@@ -31,7 +31,7 @@ def strip():
 
     hull, s, m, _ = load_example(ROOT / "examples" / "swath4.toml", omega=np.array([1.0]), adapt=False,
                                  workers=1, n_stations=12)
-    b = overall_beam(hull)
+    b = overall_beam(hull=hull)
     # 1.6-9.5 overall beams, log-uniform: the diffraction range of the peak finders
     w = np.sort(frequency_of_wavelength(np.geomspace(1.6, 9.5, 28) * b, s.g))
     hull, s, m, _ = load_example(ROOT / "examples" / "swath4.toml", omega=w, adapt=False, workers=1, n_stations=12)
