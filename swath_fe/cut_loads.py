@@ -282,7 +282,7 @@ class CutLoads:
         """(n_omega,) float: estimated absolute discretisation error of
         :meth:`total` (same units), from the two panel levels behind the
         Richardson-extrapolated section solutions (see
-        :func:`swath_fe.analysis.discretisation_errors`).
+        :func:`swath_fe.accuracy.discretisation_errors`).
 
         Raises
         ------

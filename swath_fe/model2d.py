@@ -37,6 +37,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from .cut_loads import cut_loads
+from .roll_damping import damp_2d
+
 PSEUDO_BODY = -1  # body index of the virtual-waterplane panels
 DEPTH = 1e-6  # m below the waterline: the pseudo-panels belong to the strut below a waterline cut
 AREA_BAND = 0.02  # stations within 2 % of the largest area count as "largest"
@@ -142,3 +145,21 @@ def model_inputs(station, sol, sm, *, volume: float, displacement: float, waterp
     f = (displacement / length) / sm.total
     sm2 = replace(sm, hull=sm.hull * f, strut=sm.strut * f, deck=sm.deck * f)
     return effective_waterplane(sol, kappa), sm2, length, kappa
+
+
+def model_2d(stations, strips, ship, hydro, rep, settings, *, spectrum_values=None):
+    """The report's 2D model (:mod:`swath_fe.model2d`): the midship section
+    ``rep`` with the ship's mass Delta / L_2d and restoring rho g A_wp / L_2d
+    per unit length, L_2d = V / A_mid, and the viscous roll damping.
+
+    Returns
+    -------
+    (Motions, CutLoads, Linearisation or None, kappa): kappa is the
+    waterline-breadth scale A_wp / (L_2d W_mid)
+    """
+    sol2, sm2, length_eq, kappa = model_inputs(stations[rep], strips.solutions[rep], ship.sections[rep],
+                                               volume=hydro.volume, displacement=ship.total_mass,
+                                               waterplane_area=hydro.waterplane_area)
+    ds, mot2, lin2 = damp_2d(sol2, sm2, settings.roll_damping, length=length_eq, spectrum_values=spectrum_values)
+    loads2 = cut_loads([ds], [sm2], mot2, length=length_eq, cuts=settings.cuts)
+    return mot2, loads2, lin2, kappa

@@ -166,7 +166,7 @@ class Motions:
         """(n_omega,) float: estimated absolute discretisation error of the
         RAO of one mode (same units), from the two panel levels behind the
         Richardson-extrapolated section solutions (see
-        :func:`swath_fe.analysis.discretisation_errors`).
+        :func:`swath_fe.accuracy.discretisation_errors`).
 
         Raises
         ------

@@ -251,7 +251,8 @@ def test_the_third_level_makes_the_estimate_sharp(ref, default):
 from dataclasses import replace  # noqa: E402
 
 from helpers_geometry import PrismaticTwin  # noqa: E402
-from swath_fe.analysis import AnalysisSettings, analyse, judged_frequencies  # noqa: E402
+from swath_fe.analysis import AnalysisSettings, analyse  # noqa: E402
+from swath_fe.accuracy import judged_frequencies  # noqa: E402
 from swath_fe.geometry import Hull  # noqa: E402
 from swath_fe.conventions import COMPONENTS, STANDARD_CUTS  # noqa: E402
 from swath_fe.mass import MassConfig  # noqa: E402

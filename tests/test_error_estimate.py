@@ -1,6 +1,6 @@
 """The strip result's discretisation-error estimate: honest AND useful (issue 25).
 
-The estimate of the Richardson-extrapolated result (swath_fe.analysis.discretisation_errors)
+The estimate of the Richardson-extrapolated result (swath_fe.accuracy.discretisation_errors)
 is e = s(w) e_f + ERROR_FLOOR max |R_x|: e_f = max(|R_f - R_c| f(w), |R_x - R_f|)
 is the fine level's error estimate, s = EXTRAPOLANT_ERROR_SCALE (0.2) where the
 two levels are asymptotic (blend weight w = 1) and 1 where the result is the
@@ -18,7 +18,7 @@ fine level, and the floor 1e-4 of the response's largest value.
   included) and for every cut load and the sway, heave and roll: the actual
   error is at or below e at >= 99 % of the points, and the median of
   e / actual is <= 4 (their figures as before this estimate of pitch and yaw).
-* Pitch and yaw (fore-aft moments in beam seas; swath_fe.analysis.moment_mode_errors):
+* Pitch and yaw (fore-aft moments in beam seas; swath_fe.accuracy.moment_mode_errors):
   its definition recomputed from the levels with its constants written out,
   and the first-order change it rests on against the two levels' own
   motions (default suite); against the stored 4x run of SWATH 4 where it is
@@ -35,7 +35,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swath_fe.analysis import ERROR_FLOOR, EXTRAPOLANT_ERROR_SCALE, analyse, judged_frequencies
+from swath_fe.analysis import analyse
+from swath_fe.accuracy import ERROR_FLOOR, EXTRAPOLANT_ERROR_SCALE, judged_frequencies
 from swath_fe.conventions import COMPONENTS, STANDARD_CUTS
 from swath_fe.cut_loads import cut_loads
 from swath_fe.roll_damping import damp_strip
@@ -89,13 +90,13 @@ def test_estimate_is_its_definition_against_the_levels():
     assert (EXTRAPOLANT_ERROR_SCALE, ERROR_FLOOR) == (0.2, 1e-4)
 
 
-#: The strip motions whose estimate is swath_fe.analysis.moment_mode_errors
+#: The strip motions whose estimate is swath_fe.accuracy.moment_mode_errors
 #: (fore-aft moments in beam seas), not the two-level one.
 MOMENT_MODES = ("motion/pitch", "motion/yaw")
 
 
 def test_moment_mode_estimate_is_its_definition():
-    # Pitch and yaw (swath_fe.analysis.moment_mode_errors), recomputed here
+    # Pitch and yaw (swath_fe.accuracy.moment_mode_errors), recomputed here
     # from the stations' two panel levels, with its constants written out:
     # per station the level difference (fine - coarse) of F, A and B, times
     # f(w) s(w) = (1/3)(0.2) = 1/15 where the station's levels are asymptotic

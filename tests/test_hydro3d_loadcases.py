@@ -162,7 +162,8 @@ def test_3d_roll_resonance_is_damped_like_the_strip_model(twin_hull):
     25.7; the 3D motions with the same drag model on the 3D panels give 27.4
     (ratio 1.07; enforced within a factor 1.25), against Q = 8.4e6 for the
     potential-flow 3D roll.  9 frequencies over the resonance, 708 panels."""
-    from swath_fe.analysis import AnalysisSettings, analyse, motion_resonances
+    from swath_fe.analysis import AnalysisSettings, analyse
+    from swath_fe.motion_resonances import motion_resonances
     from swath_fe.hydro3d.analysis3d import analyse_3d, solve_motions
     from swath_fe.mass import MassConfig
 

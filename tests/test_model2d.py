@@ -26,7 +26,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from swath_fe.analysis import model_2d
+from swath_fe.model2d import model_2d
 from swath_fe.config import load_example
 from swath_fe.geometry import KIND_DRY, overall_beam, station_sections
 from swath_fe.hydro.strips import StripSolution, solve_stations

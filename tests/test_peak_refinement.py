@@ -1,4 +1,4 @@
-"""The adaptive grid's peak step (issue 9 point 3): :func:`swath_fe.analysis.peak_vertices`.
+"""The adaptive grid's peak step (issue 9 point 3): :func:`swath_fe.frequency_grid.peak_vertices`.
 
 Exact solutions: a Lorentzian |H|^2 = a / ((w - w0)^2 + G^2) is an exact
 parabola in 1/|H|^2, so one vertex from any three samples around its sampled
@@ -10,7 +10,7 @@ converges to its top under repeated vertices.
 import numpy as np
 import pytest
 
-from swath_fe.analysis import peak_vertices
+from swath_fe.frequency_grid import peak_vertices
 
 
 def lorentz(w, w0=0.63, q=49.0):

@@ -1,7 +1,7 @@
 """Checks of issue 25 that pin definitions and closed forms (default suite, a few seconds).
 
 * The cut-load and motion error estimate bounds, at every frequency, the two
-  quantities it is defined from (swath_fe.analysis.discretisation_errors):
+  quantities it is defined from (swath_fe.accuracy.discretisation_errors):
   |R_x - R_f| (the change the extrapolation made) and |R_f - R_c| f(w) (the
   level difference through the Richardson error factor), each times the
   extrapolant's scale s(w) where the analysis has one, each level
@@ -24,7 +24,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from swath_fe.analysis import AnalysisSettings, analyse, motion_resonances
+from swath_fe.analysis import AnalysisSettings, analyse
+from swath_fe.motion_resonances import motion_resonances
 from swath_fe.cut_loads import cut_loads
 from swath_fe.geometry import Hull
 from swath_fe.hydro.richardson import error_factor
@@ -51,16 +52,16 @@ def prism():
 def test_error_estimate_bounds_what_it_is_defined_from(prism):
     # e >= s(w) |R_x - R_f| and e >= s(w) |R_f - R_c| f(w) at every frequency,
     # s(w) the extrapolant's scale where the analysis has one
-    # (swath_fe.analysis.extrapolant_scale), else 1.  Halving e fails this
+    # (swath_fe.accuracy.extrapolant_scale), else 1.  Halving e fails this
     # wherever the floor is not the larger part.
-    import swath_fe.analysis as analysis_module
+    import swath_fe.accuracy as accuracy_module
 
     a = prism
     strips = a.strips_undamped
     assert strips.extrapolated
     vzb = a.hydrostatics.volume * a.hydrostatics.vcb
     fac = np.max([error_factor(s.richardson_weight) for s in strips.solutions], axis=0)
-    scale_of = getattr(analysis_module, "extrapolant_scale", None)
+    scale_of = getattr(accuracy_module, "extrapolant_scale", None)
     sc = scale_of(np.min([s.richardson_weight for s in strips.solutions], axis=0)) if scale_of else \
         np.ones(a.omega.size)
     levels = []

@@ -174,7 +174,7 @@ def solve_stations(
         raise ValueError("solve_stations: no wet station to solve")
     omega = np.asarray(omega, dtype=float)
     # The strip pipeline carries its own estimate from the two levels
-    # (swath_fe.analysis.discretisation_errors): the sections' coarsest
+    # (swath_fe.accuracy.discretisation_errors): the sections' coarsest
     # level would be unused cost.
     kw = {"error_levels": 2, **solve_kw}
     keys = [section_key(s) for s in sections]

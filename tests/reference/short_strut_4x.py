@@ -4,7 +4,7 @@ yaw error estimate (tests/test_error_estimate.py).
 
 The frequencies are the five of the slow test's 89 judged points (its
 selection rule: tests/test_error_estimate.py, the short-strut part) where the
-run estimate of pitch and yaw (swath_fe.analysis.moment_mode_errors) is
+run estimate of pitch and yaw (swath_fe.accuracy.moment_mode_errors) is
 tightest and decides the estimate: pitch at 284.8 and 285.1 m (estimate 1.75
 times the actual error) and yaw at 102.4, 107.2 and 112.3 m (1.1-1.3 times),
 as measured on 2026-12-24.  Values at a frequency do not depend on the grid,

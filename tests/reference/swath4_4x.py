@@ -24,7 +24,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from swath_fe.analysis import analyse, judged_frequencies  # noqa: E402
+from swath_fe.analysis import analyse  # noqa: E402
+from swath_fe.accuracy import judged_frequencies  # noqa: E402
 from swath_fe.geometry import overall_beam  # noqa: E402
 from swath_fe.config import load_example  # noqa: E402
 from swath_fe.conventions import COMPONENTS, STANDARD_CUTS  # noqa: E402
@@ -32,7 +33,7 @@ from swath_fe.conventions import COMPONENTS, STANDARD_CUTS  # noqa: E402
 ROOT = Path(__file__).resolve().parents[2]
 
 
-JUDGED_BEAMS = 1.7  # = swath_fe.analysis.JUDGED_OVERALL_BEAMS
+JUDGED_BEAMS = 1.7  # = swath_fe.accuracy.JUDGED_OVERALL_BEAMS
 
 
 def sha256_file(path):
