@@ -78,7 +78,7 @@ def _coefficient_units(kind: str) -> str:
     return "N (Sway, Heave), N m (Roll, Pitch, Yaw) per m of wave amplitude"
 
 
-def write_hydrodynamic_database(hydro, path, *, wave_direction_deg=(90.0,), mass_matrix=None, restoring=None,
+def write_hydrodynamic_database(hydro, path, *, wave_direction_deg=None, mass_matrix=None, restoring=None,
                                 viscous_damping=None, rotation_center=(0.0, 0.0, 0.0), body_name: str = "hull",
                                 attrs: dict | None = None) -> Path:
     """Write a backend's coefficients and forces as a Capytaine-layout NetCDF-4 file.
@@ -89,12 +89,14 @@ def write_hydrodynamic_database(hydro, path, *, wave_direction_deg=(90.0,), mass
         ``omega`` (n,) rad/s; ``added_mass``, ``damping`` (n, 5, 5) about the
         origin, [i, j] = force i per unit motion j; ``excitation``,
         ``froude_krylov`` (n, 5) complex N, N m per m of wave amplitude (one
-        heading) or (n, n_heading, 5).
+        heading) or (n, n_heading, 5); a result with several ``headings``
+        (deg) is written with all of them (``HydroResult.by_heading``).
     path : path-like
         The ``.nc`` file (written atomically).
-    wave_direction_deg : sequence of float
+    wave_direction_deg : sequence of float, optional
         The headings of the exciting forces, deg (Capytaine's wave_direction);
-        today's strip backend solves beam seas only, 90.
+        by default the result's ``headings`` (90, beam seas, for a result
+        without them).  Given, they must be the result's headings.
     mass_matrix, restoring : (5, 5) float, optional
         The rigid-body mass and the restoring (hydrostatic plus gravity) matrix
         about the origin, written as ``inertia_matrix`` and ``hydrostatic_stiffness``.
@@ -122,13 +124,22 @@ def write_hydrodynamic_database(hydro, path, *, wave_direction_deg=(90.0,), mass
     path = Path(path)
     omega = np.asarray(hydro.omega, dtype=float)
     n = omega.size
-    beta = np.radians(np.atleast_1d(np.asarray(wave_direction_deg, dtype=float)))
+    own = np.atleast_1d(np.asarray(getattr(hydro, "headings", (90.0,)), dtype=float))
+    deg = own if wave_direction_deg is None else np.atleast_1d(np.asarray(wave_direction_deg, dtype=float))
+    beta = np.radians(deg)
     if not np.all(np.isfinite(beta)) or beta.size == 0:
         raise ValueError(f"hydrodynamic database {path}: wave directions must be finite, got {wave_direction_deg!r}")
+    if deg.size == own.size and np.any(np.abs(deg - own) > 1e-9):
+        raise ValueError(f"hydrodynamic database {path}: wave_direction_deg {deg.tolist()} are not the "
+                         f"result's headings {own.tolist()} deg")
     A = np.asarray(hydro.added_mass, dtype=float)
     B = np.asarray(hydro.damping, dtype=float)
-    fk = np.asarray(hydro.froude_krylov, dtype=complex)
-    exc = np.asarray(hydro.excitation, dtype=complex)
+    if hasattr(hydro, "by_heading"):
+        fk = np.asarray(hydro.by_heading("froude_krylov"), dtype=complex)
+        exc = np.asarray(hydro.by_heading("excitation"), dtype=complex)
+    else:
+        fk = np.asarray(hydro.froude_krylov, dtype=complex)
+        exc = np.asarray(hydro.excitation, dtype=complex)
     if fk.ndim == 2:
         fk, exc = fk[:, None, :], exc[:, None, :]
     nd = len(DOFS)

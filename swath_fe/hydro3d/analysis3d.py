@@ -495,9 +495,7 @@ class Analysis3D:
             self._solved[missing.tobytes()] = h
             known = known.merged(h)
         idx = np.array([int(np.argmin(np.abs(known.omega - v))) for v in w])
-        hyd = replace(known, omega=known.omega[idx], added_mass=known.added_mass[idx], damping=known.damping[idx],
-                      excitation=known.excitation[idx], froude_krylov=known.froude_krylov[idx],
-                      pressure=known.pressure[idx], seconds=known.seconds[idx])
+        hyd = known.select(idx)
         damped, _ = damp_roll_3d(hyd, self.mass, self.roll_damping)
         mot = solve_motions(damped, self.mass)
         loads = cut_loads_3d(damped, self.mass, mot, self.loads.cuts)

@@ -9,8 +9,9 @@ Everything downstream of the hydrodynamics in :mod:`swath_fe.hydro3d.analysis3d`
 nothing else, so a strip result and a 3D panel result give loads on the same
 footing.
 
-Conventions (theory.md): x(t) = Re[X e^{-i w t}]; beam waves toward +y with the
-crest at y = 0 at t = 0; normals INTO the body; F_i = int p n_i dS with
+Conventions (theory.md): x(t) = Re[X e^{-i w t}]; waves of heading b (deg, the
+direction they travel toward, from +x toward +y: Capytaine's wave_direction; 90 =
+beam waves toward +y) with the crest at the origin at t = 0; normals INTO the body; F_i = int p n_i dS with
 generalized normals n4 = y n3 - z n2, n5 = z n1 - x n3, n6 = x n2 - y n1;
 F_rad,i = (w^2 A_ij + i w B_ij) xi_j.  Pressures are per unit wave amplitude
 (incident, diffracted) or per unit motion amplitude (m, rad) of each mode.
@@ -100,21 +101,40 @@ def mode_shapes(points) -> np.ndarray:
 class HydroResult:
     """What a backend returns (see the module docstring).
 
+    A result holds one or several wave headings (``headings``, deg, the
+    direction the waves travel toward from +x toward +y, Capytaine's
+    ``wave_direction``; 90 = beam seas toward +y).  The radiation quantities
+    do not depend on the heading.  The single-heading attributes
+    ``excitation``, ``froude_krylov`` and ``pressure`` always keep the shapes
+    below and hold the FIRST heading, ``headings[0]`` (so that a one-heading
+    result, the default, is exactly what it was before headings existed); the
+    ``heading_*`` arrays carry every heading and are None when there is only
+    one (use :meth:`by_heading` for the heading axis in either case, and
+    :meth:`at_heading` for the one-heading result of any heading).
+
     Attributes
     ----------
     backend : str
     omega : (n_omega,) float, rad/s (sorted)
     added_mass, damping : (n_omega, 5, 5) float (kg, kg m, kg m^2; per s)
     excitation : (n_omega, 5) complex, N and N m per m of wave amplitude
-        Froude-Krylov plus diffraction, integrated from the panel pressures.
-    froude_krylov : (n_omega, 5) complex
+        Froude-Krylov plus diffraction, integrated from the panel pressures,
+        at ``headings[0]``.
+    froude_krylov : (n_omega, 5) complex, at ``headings[0]``
     pressure : (n_omega, 7, n_panels) complex, Pa per unit amplitude
-        Of the potentials :data:`POTENTIALS`.
+        Of the potentials :data:`POTENTIALS` (incident and diffracted at
+        ``headings[0]``).
     panels : Panels
     rho, g : float
     seconds : (n_omega,) float
         Wall time of each frequency's solution (one process), s.
     info : dict
+    headings : (n_h,) float, deg
+        Distinct, finite; default ``[90.0]``.
+    heading_excitation, heading_froude_krylov : (n_omega, n_h, 5) complex or None
+        As ``excitation`` and ``froude_krylov`` at every heading (None when n_h = 1).
+    heading_pressure : (n_omega, n_h, 2, n_panels) complex or None, Pa per m of wave amplitude
+        The incident and diffracted pressures at every heading (None when n_h = 1).
     """
 
     backend: str
@@ -129,9 +149,85 @@ class HydroResult:
     g: float
     seconds: np.ndarray
     info: dict = field(default_factory=dict)
+    headings: np.ndarray = field(default_factory=lambda: np.array([90.0]))
+    heading_excitation: np.ndarray | None = None
+    heading_froude_krylov: np.ndarray | None = None
+    heading_pressure: np.ndarray | None = None
+
+    def __post_init__(self):
+        h = np.atleast_1d(np.asarray(self.headings, dtype=float))
+        object.__setattr__(self, "headings", check_headings(h, "HydroResult headings"))
+        n_w, n_h = np.shape(self.omega)[0], h.size
+        arrays = (self.heading_excitation, self.heading_froude_krylov, self.heading_pressure)
+        if n_h == 1:
+            if any(a is not None for a in arrays):
+                raise ValueError("HydroResult: the heading_* arrays are for several headings; one heading "
+                                 "lives in excitation, froude_krylov and pressure")
+            return
+        want = ((n_w, n_h, len(MODES)), (n_w, n_h, len(MODES)), (n_w, n_h, 2, np.shape(self.pressure)[-1]))
+        got = tuple(None if a is None else np.shape(a) for a in arrays)
+        if got != want:
+            raise ValueError(f"HydroResult with {n_h} headings and {n_w} frequencies: heading_excitation, "
+                             f"heading_froude_krylov, heading_pressure must be {want}, got {got}")
+
+    @property
+    def n_headings(self) -> int:
+        return int(self.headings.size)
+
+    def by_heading(self, name: str) -> np.ndarray:
+        """``"excitation"``, ``"froude_krylov"`` ((n_omega, n_h, 5) complex) or
+        ``"pressure"`` ((n_omega, n_h, 2, n_panels): incident, diffracted) with
+        the heading axis, whatever the number of headings."""
+        one = {"excitation": lambda: self.excitation[:, None], "froude_krylov": lambda: self.froude_krylov[:, None],
+               "pressure": lambda: self.pressure[:, None, :2]}
+        if name not in one:
+            raise ValueError(f"HydroResult.by_heading: unknown quantity {name!r}; expected one of {sorted(one)}")
+        many = getattr(self, "heading_" + name)
+        return one[name]() if many is None else many
+
+    def heading_index(self, heading: float) -> int:
+        """Index of ``heading`` (deg) in ``headings`` (within 1e-9 deg, and
+        modulo 360); ValueError naming the headings otherwise."""
+        d = (self.headings - float(heading) + 180.0) % 360.0 - 180.0
+        k = int(np.argmin(np.abs(d)))
+        if not abs(d[k]) <= 1e-9:
+            raise ValueError(f"heading {heading!r} deg was not solved; the result has {self.headings.tolist()} deg")
+        return k
+
+    def at_heading(self, heading: float) -> "HydroResult":
+        """The one-heading result of ``heading`` (deg, one of ``headings``):
+        its ``excitation``, ``froude_krylov`` and the incident and diffracted
+        rows of ``pressure`` are those of that heading, the radiation rows
+        and coefficients unchanged."""
+        k = self.heading_index(heading)
+        if self.n_headings == 1:
+            return self
+        p = self.pressure.copy()
+        p[:, :2] = self.heading_pressure[:, k]
+        return replace(self, excitation=self.heading_excitation[:, k].copy(),
+                       froude_krylov=self.heading_froude_krylov[:, k].copy(), pressure=p,
+                       headings=self.headings[k:k + 1].copy(), heading_excitation=None,
+                       heading_froude_krylov=None, heading_pressure=None)
+
+    def select(self, idx) -> "HydroResult":
+        """The result at the frequencies ``omega[idx]`` (every array along omega)."""
+        idx = np.asarray(idx)
+
+        def sub(a):
+            return None if a is None else a[idx]
+
+        return replace(self, omega=self.omega[idx], added_mass=self.added_mass[idx], damping=self.damping[idx],
+                       excitation=self.excitation[idx], froude_krylov=self.froude_krylov[idx],
+                       pressure=self.pressure[idx], seconds=self.seconds[idx],
+                       heading_excitation=sub(self.heading_excitation),
+                       heading_froude_krylov=sub(self.heading_froude_krylov),
+                       heading_pressure=sub(self.heading_pressure))
 
     def merged(self, other: "HydroResult") -> "HydroResult":
-        """Union with the same panels solved at other frequencies."""
+        """Union with the same panels solved at other frequencies (and the same headings)."""
+        if self.headings.shape != other.headings.shape or np.any(self.headings != other.headings):
+            raise ValueError(f"HydroResult.merged: headings {self.headings.tolist()} and "
+                             f"{other.headings.tolist()} deg differ")
         w = np.concatenate([self.omega, other.omega])
         order = np.argsort(w, kind="stable")
         w = w[order]
@@ -139,12 +235,44 @@ class HydroResult:
         idx = order[keep]
 
         def cat(a, b):
-            return np.concatenate([a, b])[idx]
+            return None if a is None else np.concatenate([a, b])[idx]
 
         return replace(self, omega=w[keep], added_mass=cat(self.added_mass, other.added_mass),
                        damping=cat(self.damping, other.damping), excitation=cat(self.excitation, other.excitation),
                        froude_krylov=cat(self.froude_krylov, other.froude_krylov),
-                       pressure=cat(self.pressure, other.pressure), seconds=cat(self.seconds, other.seconds))
+                       pressure=cat(self.pressure, other.pressure), seconds=cat(self.seconds, other.seconds),
+                       heading_excitation=cat(self.heading_excitation, other.heading_excitation),
+                       heading_froude_krylov=cat(self.heading_froude_krylov, other.heading_froude_krylov),
+                       heading_pressure=cat(self.heading_pressure, other.heading_pressure))
+
+
+def check_headings(headings, where: str = "headings") -> np.ndarray:
+    """(n_h,) float deg: non-empty, finite, in [0, 360) and distinct;
+    ValueError naming ``where`` and the value otherwise."""
+    h = np.atleast_1d(np.asarray(headings, dtype=float))
+    if h.ndim != 1 or h.size == 0:
+        raise ValueError(f"{where} = {headings!r}: expected a non-empty list of headings in degrees")
+    bad = h[~(np.isfinite(h) & (h >= 0.0) & (h < 360.0))]
+    if bad.size:
+        raise ValueError(f"{where} = {h.tolist()}: heading {bad[0]!r} deg is outside [0, 360) or not finite")
+    if np.unique(h).size != h.size:
+        dup = [v for v in h if np.sum(h == v) > 1][0]
+        raise ValueError(f"{where} = {h.tolist()}: heading {dup!r} deg appears more than once")
+    return h
+
+
+def heading_cos_sin(heading_deg) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of headings in degrees, exact (0, +-1) at multiples of 90
+    deg, so that beam and head/following waves carry no round-off x or y
+    dependence (np.cos(pi / 2) is 6e-17, not 0)."""
+    b = np.asarray(heading_deg, dtype=float)
+    c, s = np.cos(np.radians(b)), np.sin(np.radians(b))
+    q = np.mod(b, 90.0) == 0.0
+    if np.any(q):
+        k = np.mod(np.round(b / 90.0).astype(int), 4)
+        c = np.where(q, np.array([1.0, 0.0, -1.0, 0.0])[k], c)
+        s = np.where(q, np.array([0.0, 1.0, 0.0, -1.0])[k], s)
+    return c, s
 
 
 def integrate(panels: Panels, pressure) -> np.ndarray:
@@ -153,13 +281,38 @@ def integrate(panels: Panels, pressure) -> np.ndarray:
     return np.asarray(pressure) @ gn
 
 
-def incident_pressure(points, omega, rho, g) -> np.ndarray:
-    """(n_omega, n) complex: i w rho phi_I with phi_I = -i (g / w) e^{K z + i K y}
-    (beam waves toward +y, unit amplitude, crest at y = 0), deep water."""
-    w = np.atleast_1d(np.asarray(omega, dtype=float))[:, None]
+def incident_pressure(points, omega, rho, g, heading=90.0) -> np.ndarray:
+    """Incident-wave pressure of unit amplitude, deep water.
+
+    p_I = i w rho phi_I = rho g e^{K z + i K (x cos b + y sin b)} with
+    phi_I = -i (g / w) e^{K z + i K (x cos b + y sin b)}, K = w^2 / g, time
+    factor e^{-i w t} (theory.md): the elevation is
+    cos(K (x cos b + y sin b) - w t), a crest at the origin at t = 0, waves
+    travelling toward the heading b (deg, from +x toward +y).  This is
+    Capytaine's ``capytaine.bem.airy_waves.airy_waves_pressure`` with
+    ``wave_direction`` = b in radians (checked in tests/test_hydro3d_headings.py).
+
+    Parameters
+    ----------
+    points : (n, 3) float, m
+    omega : (n_omega,) float, rad/s
+    rho, g : float
+    heading : float or (n_h,) float, deg
+        90 (the default) is the beam sea toward +y of the strip model.
+
+    Returns
+    -------
+    (n_omega, n) complex for a scalar heading, (n_omega, n_h, n) for a
+    sequence; Pa per m of wave amplitude.
+    """
+    w = np.atleast_1d(np.asarray(omega, dtype=float))[:, None, None]
     K = w**2 / g
-    y, z = points[:, 1][None], points[:, 2][None]
-    return rho * g * np.exp(K * z + 1j * K * y)
+    pts = np.asarray(points, dtype=float)
+    x, y, z = pts[:, 0][None, None], pts[:, 1][None, None], pts[:, 2][None, None]
+    c, s = heading_cos_sin(np.atleast_1d(heading))
+    c, s = c[None, :, None], s[None, :, None]
+    p = rho * g * np.exp(K * z + 1j * K * (x * c + y * s))
+    return p[:, 0] if np.ndim(heading) == 0 else p
 
 
 # ------------------------------------------------------------ strip backend
@@ -204,16 +357,32 @@ def strip_result(strips, *, rho: float | None = None, g: float | None = None) ->
                            {"stations": int(len(sols))})
 
 
-def from_pressures(name, omega, pressure, panels, rho, g, seconds, info) -> HydroResult:
-    """Coefficients and forces integrated from the panel pressures."""
+def from_pressures(name, omega, pressure, panels, rho, g, seconds, info, *, headings=None,
+                   heading_pressure=None) -> HydroResult:
+    """Coefficients and forces integrated from the panel pressures.
+
+    ``pressure`` (n_omega, 7, n_panels) holds the first heading; with several
+    ``headings`` (n_h,) deg, ``heading_pressure`` (n_omega, n_h, 2, n_panels)
+    holds the incident and diffracted pressures of every heading (its first
+    heading equal to ``pressure[:, :2]``).
+    """
     F = integrate(panels, pressure)  # (nw, 7, 5): force i of potential k
     w = np.asarray(omega, dtype=float)
     rad = np.transpose(F[:, 2:, :], (0, 2, 1))  # (nw, i, j): force i per unit mode j
     A = rad.real / (w**2)[:, None, None]
     B = rad.imag / w[:, None, None]
+    extra = {}
+    if headings is not None:
+        extra["headings"] = np.atleast_1d(np.asarray(headings, dtype=float))
+        if extra["headings"].size > 1:
+            if heading_pressure is None:
+                raise ValueError(f"from_pressures: {extra['headings'].size} headings need heading_pressure")
+            Fh = integrate(panels, heading_pressure)  # (nw, n_h, 2, 5)
+            extra.update(heading_pressure=heading_pressure, heading_froude_krylov=Fh[:, :, 0],
+                         heading_excitation=Fh[:, :, 0] + Fh[:, :, 1])
     return HydroResult(backend=name, omega=w, added_mass=A, damping=B, excitation=F[:, 0] + F[:, 1],
                        froude_krylov=F[:, 0], pressure=pressure, panels=panels, rho=float(rho), g=float(g),
-                       seconds=np.asarray(seconds, dtype=float), info=dict(info))
+                       seconds=np.asarray(seconds, dtype=float), info=dict(info), **extra)
 
 
 # ------------------------------------------------------------ registry

@@ -11,9 +11,13 @@ indirect (source) method came out 1-6 % low on SWATH 4 and converged slowly.
 Capytaine's conventions, checked against the project's (theory.md):
 
 * time factor e^{-i w t}: the same;
-* incident potential phi_I = -i (g / w) e^{k z} e^{i k (x cos b + y sin b)}:
-  with b = pi / 2 it is the project's beam wave toward +y with the crest at
-  y = 0 (``capytaine.bem.airy_waves``);
+* incident potential phi_I = -i (g / w) e^{k z} e^{i k (x cos b + y sin b)}
+  (``capytaine.bem.airy_waves.airy_waves_potential``), b = ``wave_direction``
+  in radians, the direction the waves travel toward from +x toward +y: the
+  project's heading (theory.md, crest at the origin at t = 0); b = pi / 2 is
+  the beam wave toward +y of the strip model.  The backend solves the
+  diffraction problem of every heading of a list with each frequency's
+  influence matrices (:meth:`CapytaineBackend.solve_one`);
 * pressure p = i w rho phi: the same;
 * normals point OUT of the body, and its forces are -int p (dof . n) dS:
   with the project's inward normals that is int p n_i dS, the same;
@@ -38,7 +42,7 @@ import time
 
 import numpy as np
 
-from .backend import MODES, Panels, from_pressures
+from .backend import MODES, Panels, check_headings, from_pressures
 from .mesh import DEFAULT_PANELS, PanelMesh, build_panel_mesh
 
 LOG = logging.getLogger(__name__)
@@ -164,49 +168,87 @@ class CapytaineBackend:
             self.panels = panels_of(self._body, self.mesh)
         return self._body, self._solver
 
-    def solve_one(self, omega: float):
-        """Pressures (7, n_panels) of the potentials at one frequency, the
-        wall time and the CPU time of this process, s.
+    def solve_one(self, omega: float, headings=None):
+        """Pressures of the potentials at one frequency, the wall time and the
+        CPU time of this process, s.
 
-        The seven problems share one frequency, so Capytaine's engine builds
-        the influence matrices and LU-factorises them once, for the first
-        problem, and reuses them from its cache for the other six (about 8 %
-        of the time is then the six back-substitutions).
+        ``headings`` (n_h,) deg (default ``[90]``, beam seas): the pressure
+        array is (2 n_h + 5, n_panels), rows ``[incident at each heading,
+        diffracted at each heading, sway, heave, roll, pitch, yaw]``; with one
+        heading that is the seven rows of :data:`POTENTIALS`.
+
+        All the problems share one frequency, so Capytaine's engine
+        (``BasicMatrixEngine``: it caches the matrices S, D of the last
+        (mesh, mesh, free surface, depth, wavenumber) and replaces D in its
+        cache by its LU factors at the first solve) builds the influence
+        matrices and factorises them once, for the first problem, and each
+        further problem (the five radiation modes, then every further
+        heading) costs its right-hand side S @ (dphi/dn) and one
+        back-substitution.  The first heading's diffraction problem is solved
+        first, as before headings existed, so its pressures are bitwise those
+        of a one-heading solve.  :attr:`last_timing` records the CPU seconds of
+        the first problem, the radiation problems and each further heading.
         """
         cpt = require_capytaine()
         body, solver = self._setup()
+        betas = check_headings([90.0] if headings is None else headings, "capytaine backend headings")
         t0 = time.perf_counter()
         c0 = _cpu()
         w = float(omega)
         kw = dict(body=body, omega=w, rho=self.rho, g=self.g, water_depth=np.inf)
-        out = np.zeros((2 + len(MODES), body.mesh.nb_faces), dtype=complex)
-        pbs = [cpt.DiffractionProblem(wave_direction=math.pi / 2, **kw)]
-        pbs += [cpt.RadiationProblem(radiating_dof=DOF_NAMES[m], **kw) for m in MODES]
-        for k, pb in enumerate(pbs):
+        n_h = betas.size
+        out = np.zeros((2 * n_h + len(MODES), body.mesh.nb_faces), dtype=complex)
+        # Capytaine's wave_direction is in radians; the exact quarter turns keep
+        # math.pi / 2 for beam seas, the value used before headings existed.
+        rad = [math.pi / 2 if b == 90.0 else math.radians(b) for b in betas]
+        dif = [cpt.DiffractionProblem(wave_direction=r, **kw) for r in rad]
+        radiation = [cpt.RadiationProblem(radiating_dof=DOF_NAMES[m], **kw) for m in MODES]
+        # order: first heading (builds and factorises the matrices), radiation, further headings
+        order = [(dif[0], n_h)] + [(pb, 2 * n_h + k) for k, pb in enumerate(radiation)]
+        order += [(dif[k], n_h + k) for k in range(1, n_h)]
+        cpu_marks = [_cpu()]
+        for pb, row in order:
             res = solver.solve(pb, keep_details=True, _check_wavelength=False)
-            out[1 + k] = np.asarray(res.pressure)[body.hull_mask]
-        out[0] = cpt.bem.airy_waves.airy_waves_pressure(body.mesh.faces_centers, pbs[0])
+            out[row] = np.asarray(res.pressure)[body.hull_mask]
+            cpu_marks.append(_cpu())
+        for k, pb in enumerate(dif):
+            out[k] = cpt.bem.airy_waves.airy_waves_pressure(body.mesh.faces_centers, pb)
+        d = np.diff(cpu_marks)
+        nr = len(MODES)
+        self.last_timing = {"first_problem": float(d[0]), "radiation": float(d[1:1 + nr].sum()),
+                            "extra_headings": [float(v) for v in d[1 + nr:]]}
         return out, time.perf_counter() - t0, _cpu() - c0
 
-    def solve(self, omega, *, workers: int | None = None, callback=None, scheduler=None):
-        """:class:`HydroResult` at the frequencies ``omega`` (rad/s).
+    def solve(self, omega, *, headings=None, workers: int | None = None, callback=None, scheduler=None):
+        """:class:`HydroResult` at the frequencies ``omega`` (rad/s) and the
+        wave ``headings`` (deg, Capytaine's wave_direction; default ``[90]``).
 
         Frequencies are independent tasks: ``workers`` > 1 runs them on a
         local process pool, ``scheduler`` (a dask.distributed Client) on a
-        Dask cluster.  ``callback(done, total)`` reports progress.
+        Dask cluster.  ``callback(done, total)`` reports progress.  The
+        headings of one frequency share its influence matrices
+        (:meth:`solve_one`).
         """
         w = np.sort(np.atleast_1d(np.asarray(omega, dtype=float)))
         if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
             raise ValueError(f"capytaine backend: frequencies must be positive and finite, got {omega!r}")
+        betas = check_headings([90.0] if headings is None else headings, "capytaine backend headings")
         self._setup()
         from .parallel import map_frequencies
 
-        results = map_frequencies(self, w, workers=workers, callback=callback, scheduler=scheduler)
-        pressure = np.stack([r[0] for r in results])
+        results = map_frequencies(self, w, workers=workers, callback=callback, scheduler=scheduler,
+                                  headings=None if headings is None else betas)
+        raw = np.stack([r[0] for r in results])  # (nw, 2 n_h + 5, n)
+        n_h = betas.size
+        pressure = np.concatenate([raw[:, [0, n_h]], raw[:, 2 * n_h:]], axis=1)
+        heading_pressure = None
+        if n_h > 1:
+            heading_pressure = np.stack([raw[:, :n_h], raw[:, n_h:2 * n_h]], axis=2)  # (nw, n_h, 2, n)
         secs = np.array([r[1] for r in results])
         info = {"cpu_seconds": [float(r[2]) for r in results],"panels": int(self.panels.n), "lid_panels": int(2 * len(self.mesh.lid_faces)),
                 "method": self.method, "stations": int(self.mesh.n_stations)}
-        return from_pressures(self.name, w, pressure, self.panels, self.rho, self.g, secs, info)
+        return from_pressures(self.name, w, pressure, self.panels, self.rho, self.g, secs, info, headings=betas,
+                              heading_pressure=heading_pressure)
 
     def __getstate__(self):
         # The Capytaine body and solver are rebuilt in each worker.

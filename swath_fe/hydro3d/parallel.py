@@ -25,25 +25,31 @@ def _init(backend, parent_pid):
     _WORKER_BACKEND = backend
 
 
-def _solve_in_worker(omega):
-    return _WORKER_BACKEND.solve_one(omega)
+def _call(backend, omega, headings):
+    # without headings the call is the one-argument solve_one of every backend
+    return backend.solve_one(omega) if headings is None else backend.solve_one(omega, headings=headings)
 
 
-def _solve_with(backend, omega):
+def _solve_in_worker(omega, headings=None):
+    return _call(_WORKER_BACKEND, omega, headings)
+
+
+def _solve_with(backend, omega, headings=None):
     # Dask task: the backend travels with the task; cache it per worker
     # process by identity of its mesh so the body is built once.
     global _WORKER_BACKEND
     if _WORKER_BACKEND is None or _WORKER_BACKEND.mesh is not backend.mesh:
         _WORKER_BACKEND = backend
-    return _WORKER_BACKEND.solve_one(omega)
+    return _call(_WORKER_BACKEND, omega, headings)
 
 
-def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=None) -> list:
-    """[(pressure (7, n), seconds, cpu_seconds)] per frequency of ``omega``, in order.
+def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=None, headings=None) -> list:
+    """[(pressure (7, n), seconds, cpu_seconds)] per frequency of ``omega``, in order
+    (pressure (2 n_h + 5, n) with ``headings``).
 
     Parameters
     ----------
-    backend : object with ``solve_one(omega) -> (pressure, seconds, cpu_seconds)``
+    backend : object with ``solve_one(omega[, headings=]) -> (pressure, seconds, cpu_seconds)``
     omega : (n,) float, rad/s
     workers : int, optional
         Local processes (spawned, single-threaded BLAS); 1 or None solves in
@@ -52,6 +58,8 @@ def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=No
         ``callback(done, total)`` after each frequency.
     scheduler : dask.distributed.Client, optional
         Run the frequencies on that cluster instead.
+    headings : (n_h,) float, deg, optional
+        Passed to ``solve_one`` (every heading of a frequency in one task).
     """
     omega = [float(w) for w in omega]
     n = len(omega)
@@ -60,7 +68,7 @@ def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=No
         from distributed import as_completed as dask_completed
 
         fut = scheduler.scatter(backend, broadcast=True)
-        futs = {scheduler.submit(_solve_with, fut, w, pure=False): i for i, w in enumerate(omega)}
+        futs = {scheduler.submit(_solve_with, fut, w, headings, pure=False): i for i, w in enumerate(omega)}
         for done, f in enumerate(dask_completed(list(futs)), 1):
             out[futs[f]] = f.result()
             if callback:
@@ -69,7 +77,7 @@ def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=No
     workers = 1 if workers is None else max(1, int(workers))
     if workers == 1 or n == 1:
         for i, w in enumerate(omega):
-            out[i] = backend.solve_one(w)
+            out[i] = _call(backend, w, headings)
             if callback:
                 callback(i + 1, n)
         return out
@@ -79,7 +87,7 @@ def map_frequencies(backend, omega, *, workers=None, callback=None, scheduler=No
         pool = ProcessPoolExecutor(max_workers=min(workers, n), mp_context=multiprocessing.get_context("spawn"),
                                    initializer=_init, initargs=(backend, os.getpid()))
         try:
-            futs = {pool.submit(_solve_in_worker, w): i for i, w in enumerate(omega)}
+            futs = {pool.submit(_solve_in_worker, w, headings): i for i, w in enumerate(omega)}
             for done, f in enumerate(as_completed(futs), 1):
                 out[futs[f]] = f.result()
                 if callback:
