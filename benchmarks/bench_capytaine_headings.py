@@ -71,6 +71,10 @@ def main() -> None:
         for n in COUNTS:
             best = None
             for _ in range(max(1, args.repeat)):
+                # a cold cache for each call: Capytaine's engine keeps the matrices (and LU)
+                # of the last frequency, which would make a repeated frequency almost free
+                eng = be._solver.engine
+                eng.last_computed_inputs, eng.last_computed_matrices = None, None
                 _, t, c = be.solve_one(float(w), headings=HEADINGS[:n])
                 if best is None or c < best[1]:
                     best = (t, c)

@@ -201,18 +201,21 @@ class CapytaineBackend:
         # Capytaine's wave_direction is in radians; the exact quarter turns keep
         # math.pi / 2 for beam seas, the value used before headings existed.
         rad = [math.pi / 2 if b == 90.0 else math.radians(b) for b in betas]
-        dif = [cpt.DiffractionProblem(wave_direction=r, **kw) for r in rad]
-        radiation = [cpt.RadiationProblem(radiating_dof=DOF_NAMES[m], **kw) for m in MODES]
-        # order: first heading (builds and factorises the matrices), radiation, further headings
-        order = [(dif[0], n_h)] + [(pb, 2 * n_h + k) for k, pb in enumerate(radiation)]
-        order += [(dif[k], n_h + k) for k in range(1, n_h)]
+        # order: first heading (builds and factorises the matrices), radiation, further headings;
+        # each problem is built in its own timing slot (a diffraction problem's boundary
+        # condition is part of the cost of its heading), with its incident pressure
+        order = [(("dif", rad[0]), n_h)] + [(("rad", DOF_NAMES[m]), 2 * n_h + k) for k, m in enumerate(MODES)]
+        order += [(("dif", rad[k]), n_h + k) for k in range(1, n_h)]
         cpu_marks = [_cpu()]
-        for pb, row in order:
+        for (kind, arg), row in order:
+            if kind == "dif":
+                pb = cpt.DiffractionProblem(wave_direction=arg, **kw)
+                out[row - n_h] = cpt.bem.airy_waves.airy_waves_pressure(body.mesh.faces_centers, pb)
+            else:
+                pb = cpt.RadiationProblem(radiating_dof=arg, **kw)
             res = solver.solve(pb, keep_details=True, _check_wavelength=False)
             out[row] = np.asarray(res.pressure)[body.hull_mask]
             cpu_marks.append(_cpu())
-        for k, pb in enumerate(dif):
-            out[k] = cpt.bem.airy_waves.airy_waves_pressure(body.mesh.faces_centers, pb)
         d = np.diff(cpu_marks)
         nr = len(MODES)
         self.last_timing = {"first_problem": float(d[0]), "radiation": float(d[1:1 + nr].sum()),
