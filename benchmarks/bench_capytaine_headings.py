@@ -8,11 +8,13 @@ frequency) and prints
 
   * the wall and CPU time of the frequency for each number of headings;
   * the ratio of each extra heading to the one-heading frequency,
-    (t_n - t_1) / ((n - 1) t_1), from the CPU times of the whole calls;
+    (t_n - t_1) / ((n - 1) t_1), from the CPU times of the whole calls (the
+    minimum of ``--repeat`` calls; a difference of two noisy times, so on a
+    loaded machine it scatters by the variation of the 1-heading time itself);
   * the same ratio measured inside the 7-heading call (``last_timing``: the CPU
     of each further diffraction problem against the whole one-heading work,
     first problem plus radiation), which is not blurred by the variation of
-    the Green-function assembly between calls;
+    the Green-function assembly between calls: the acceptance is judged on it;
   * the load average (the machine is shared: CPU seconds compare across runs).
 
 Acceptance (issue 22): each extra heading adds at most 15 % to a frequency's solve.
@@ -67,27 +69,28 @@ def main() -> None:
     print(f"SWATH 4, {be.panels.n} panels + {2 * len(be.mesh.lid_faces)} lid panels, headings {HEADINGS} deg")
     worst = 0.0
     for lb, w in zip(lam, omega):
-        wall, cpu, inner = {}, {}, None
+        wall, cpu, inner, spread = {}, {}, None, {}
         for n in COUNTS:
-            best = None
+            best, seen = None, []
             for _ in range(max(1, args.repeat)):
                 # a cold cache for each call: Capytaine's engine keeps the matrices (and LU)
                 # of the last frequency, which would make a repeated frequency almost free
                 eng = be._solver.engine
                 eng.last_computed_inputs, eng.last_computed_matrices = None, None
                 _, t, c = be.solve_one(float(w), headings=HEADINGS[:n])
+                seen.append(c)
                 if best is None or c < best[1]:
                     best = (t, c)
                 if n == COUNTS[-1]:
                     inner = dict(be.last_timing)
             wall[n], cpu[n] = best
+            spread[n] = (min(seen), max(seen))
         print(f"lambda/B = {lb:g} (omega {w:.4f} rad/s):")
         for n in COUNTS:
             ratio = (cpu[n] - cpu[1]) / ((n - 1) * cpu[1]) if n > 1 else float("nan")
             extra = f"; per extra heading {100 * ratio:5.2f} % of the 1-heading frequency" if n > 1 else ""
-            print(f"  {n} heading{'s' if n > 1 else ' '}: wall {wall[n]:6.2f} s, CPU {cpu[n]:6.2f} s{extra}")
-            if n > 1:
-                worst = max(worst, ratio)
+            rep = f" (CPU of {args.repeat} calls {spread[n][0]:.2f}..{spread[n][1]:.2f} s)" if args.repeat > 1 else ""
+            print(f"  {n} heading{'s' if n > 1 else ' '}: wall {wall[n]:6.2f} s, CPU {cpu[n]:6.2f} s{rep}{extra}")
         base = inner["first_problem"] + inner["radiation"]
         r = np.asarray(inner["extra_headings"]) / base
         print(f"  inside the 7-heading call: first problem (Green function + LU + solve) {inner['first_problem']:.2f} s "

@@ -206,7 +206,8 @@ class CapytaineBackend:
         # condition is part of the cost of its heading), with its incident pressure
         order = [(("dif", rad[0]), n_h)] + [(("rad", DOF_NAMES[m]), 2 * n_h + k) for k, m in enumerate(MODES)]
         order += [(("dif", rad[k]), n_h + k) for k in range(1, n_h)]
-        cpu_marks = [_cpu()]
+        # time.process_time: the same CPU seconds as os.times, at a finer resolution than its 10 ms tick
+        cpu_marks = [time.process_time()]
         for (kind, arg), row in order:
             if kind == "dif":
                 pb = cpt.DiffractionProblem(wave_direction=arg, **kw)
@@ -215,7 +216,7 @@ class CapytaineBackend:
                 pb = cpt.RadiationProblem(radiating_dof=arg, **kw)
             res = solver.solve(pb, keep_details=True, _check_wavelength=False)
             out[row] = np.asarray(res.pressure)[body.hull_mask]
-            cpu_marks.append(_cpu())
+            cpu_marks.append(time.process_time())
         d = np.diff(cpu_marks)
         nr = len(MODES)
         self.last_timing = {"first_problem": float(d[0]), "radiation": float(d[1:1 + nr].sum()),
