@@ -5,16 +5,16 @@ phases, one per direction theta, with the spectrum
 ``S(w, theta) = S(w) D(theta - theta_m)``.  The response spectrum of a linear
 response with the transfer function ``H(w, theta)`` is then
 ``S_R(w) = S(w) int D(theta - theta_m) |H(w, theta)|^2 dtheta``, so each
-response moment is the spreading-weighted mean of the long-crested moments:
+response moment is the spreading-weighted mean of the long-crested moments::
 
     m_n = int D(theta - theta_m) m_n^LC(theta) dtheta ~ sum_k w_k m_n^LC(theta_k).
 
 Spreading (the form used, and only this one): the cos-2s distribution of
-Longuet-Higgins, Cartwright and Smith (1963),
+Longuet-Higgins, Cartwright and Smith (1963)::
 
     D(d; s) = C(s) cos^{2s}(d / 2),  -pi < d <= pi,  d = theta - theta_m,
     C(s) = Gamma(s + 1) / (2 sqrt(pi) Gamma(s + 1/2))
-         = 2^{2s - 1} Gamma(s + 1)^2 / (pi Gamma(2s + 1)),
+         = 2^{2s - 1} Gamma(s + 1)^2 / (pi Gamma(2s + 1))
 
 per radian, integrating to one over the circle; s >= 0 (s = 0 is isotropic;
 s = 1 is ``(1 + cos d) / (2 pi)``; wind seas s ~ 1..10, swell larger).  It is
