@@ -238,3 +238,13 @@ def test_database_writes_every_heading(many, tmp_path):
         assert np.array_equal(fk, many.heading_froude_krylov[:, k])
     with pytest.raises(ValueError, match="not the result's headings"):
         write_hydrodynamic_database(many, tmp_path / "x.nc", wave_direction_deg=[0.0] * len(HEADINGS))
+
+
+def test_headings_on_a_process_pool_match_in_process(backend, many, omega):
+    """The frequencies with all their headings are one task each: a 2-process
+    pool gives the in-process pressures of every heading (single-threaded
+    BLAS in the workers: to round-off)."""
+    pool = backend.solve(omega, headings=HEADINGS, workers=2)
+    scale = np.abs(many.heading_pressure).max()
+    assert np.abs(pool.heading_pressure - many.heading_pressure).max() < 1e-9 * scale
+    assert np.abs(pool.pressure - many.pressure).max() < 1e-9 * np.abs(many.pressure).max()
