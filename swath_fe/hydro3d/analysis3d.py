@@ -457,19 +457,11 @@ class Analysis3D:
             self._solved[missing.tobytes()] = h
             known = known.merged(h)
         idx = np.array([int(np.argmin(np.abs(known.omega - v))) for v in w])
-        hyd = take_frequencies(known, idx)
+        hyd = known.select(idx)
         damped, _ = damp_roll_3d(hyd, self.mass, self.roll_damping)
         mot = solve_motions(damped, self.mass)
         loads = cut_loads_3d(damped, self.mass, mot, self.loads.cuts)
         return Response3D(w.copy(), hyd, mot, loads, not missing.size, damped_hydro=damped)
-
-
-def take_frequencies(h: HydroResult, idx) -> HydroResult:
-    """The frequencies ``idx`` (an index array into ``h.omega``, in its order) of a result."""
-    idx = np.asarray(idx, dtype=int)
-    return replace(h, omega=h.omega[idx], added_mass=h.added_mass[idx], damping=h.damping[idx],
-                   excitation=h.excitation[idx], froude_krylov=h.froude_krylov[idx], pressure=h.pressure[idx],
-                   seconds=h.seconds[idx])
 
 
 @dataclass(frozen=True)
@@ -561,7 +553,7 @@ def analyse_3d(hull, settings, mass_cfg: MassConfig, omega, *, source: str = "hu
     solved_later = None
     if extra.size:
         on_grid = np.array([np.min(np.abs(grid - v)) <= 1e-12 * v for v in res.omega])
-        res, solved_later = take_frequencies(res, np.flatnonzero(on_grid)), take_frequencies(res, np.flatnonzero(~on_grid))
+        res, solved_later = res.select(np.flatnonzero(on_grid)), res.select(np.flatnonzero(~on_grid))
     secs = time.perf_counter() - t0
     # the string "settings" (the default) takes the strip model's; anything else is used as given
     rd = getattr(settings, "roll_damping", None) if isinstance(roll_damping, str) else roll_damping
