@@ -184,9 +184,12 @@ def twin_2d_cuts() -> dict:
     per = loads.integrated[loads.index("crossdeck_midpoint")]  # (n_omega, 5, 3)
     V2, M = COMPONENTS.index("V2"), COMPONENTS.index("M")
     sym = max(float(np.max(np.abs(per[:, SOURCES.index(k), [V2, M]]))) for k in ("sway", "roll")) / np.abs(per).max()
+    V3 = COMPONENTS.index("V3")
+    sym3 = float(np.max(np.abs(per[:, SOURCES.index("heave"), V3]))) / np.abs(per).max()
     src = "benchmark twin, 2D model, standard, deck and strut cuts; tests/test_motions_loads.py"
     return {"cuts_p_against_q": _fig(pq, "", 1, "equations of motion", src, kind="roundoff"),
-            "midpoint_symmetry": _fig(sym, "", 1, "exact", src, kind="roundoff")}
+            "midpoint_symmetry": _fig(sym, "", 1, "exact", src, kind="roundoff"),
+            "midpoint_symmetry_v3": _fig(sym3, "", 1, "exact", src, kind="roundoff")}
 
 
 def _twin_ship(n=1, L=1.0, n_panels=60):
@@ -256,8 +259,278 @@ def panel_mesh_swath4() -> dict:
     }
 
 
+# -- the figures the tests enforce: measured by tests/figures_measured.py, the functions the tests
+#    assert on (so the page states what the test measures) ---------------------------------------
+
+
+def green_integrals() -> dict:
+    """The Green function's closed form and panel integrals against quadrature, and its far field
+    against the outgoing wave (tests/test_green.py)."""
+    import figures_measured as fm
+
+    pv = max(abs(r["pv_from_green"] - r["pv"]) / max(abs(r["pv"]), 1e-10)
+             for r in (fm.green_principal_value(z, y) for z, y in fm.GREEN_PV_CASES))
+    rad = fm.green_radiation()
+    src = "tests/figures_measured.py; tests/test_green.py"
+    return {
+        "green_principal_value": _fig(pv, "", 1, "adaptive quadrature of the principal-value integral", src,
+                                      kind="roundoff"),
+        "green_panel_integrals": _fig(fm.green_panel_integrals(), "", 1,
+                                      "adaptive quadrature of the point values", src, kind="roundoff"),
+        "green_radiation_wave": _fig(rad["imag"], "", 1, "outgoing wave (exact amplitude and phase)", src,
+                                     kind="roundoff"),
+        "green_radiation_decay": _fig(rad["decay_ratio_error"], "", 1,
+                                      "local part decaying as (K r)^-2: changes fall 4x per doubling of r", src),
+    }
+
+
+def gap_lid() -> dict:
+    """The dissipative gap lid as its damping vanishes (tests/test_hydro.py)."""
+    import figures_measured as fm
+
+    r = fm.gap_lid_limit()
+    src = "benchmark twin, lambda/B = 1.2, 2.5, 6; tests/figures_measured.py; tests/test_hydro.py"
+    return {"gap_lid_change": _fig(r["change_1e-06"], "", 2, "no lid (the plain problem)", src),
+            "gap_lid_linearity": _fig(r["linearity"], "", 3, "100 (linear in eps)", src)}
+
+
+def irregular_frequency() -> dict:
+    """(slow: minutes) A box across its first irregular frequency, with and without the removal (tests/test_hydro.py)."""
+    import figures_measured as fm
+
+    r = fm.irregular_frequency_box()
+    src = "rectangle b = 2 m, d = 1 m, K b / pi = coth(pi d / b) +-2 %; tests/figures_measured.py; tests/test_hydro.py"
+    return {"irregular_with_removal": _fig(100 * max(r["sway_with"], r["heave_with"]), "%", 2,
+                                           "200-panel solution", src),
+            "irregular_without_removal": _fig(100 * r["heave_without"], "%", 2, "200-panel solution", src),
+            "irregular_smoothness": _fig(max(r["sway_smoothness"], r["heave_smoothness"]), "", 1,
+                                         "smooth (second difference)", src)}
+
+
+def twin_convergence() -> dict:
+    """The benchmark twin's observed order, default / 200 / 400 panels (tests/test_hydro.py)."""
+    import figures_measured as fm
+
+    r = fm.observed_order_twin()
+    orders = [v for k, v in r.items() if k.startswith("order_")]
+    src = "benchmark twin, lambda/B = 1.2-18; tests/figures_measured.py; tests/test_hydro.py"
+    return {"twin_order_min": _fig(min(orders), "", 3, "2 (the formulation's order)", src),
+            "twin_order_max": _fig(max(orders), "", 3, "2 (the formulation's order)", src),
+            "twin_default_vs_limit": _fig(100 * max(v for k, v in r.items() if k.startswith("error_")), "%", 2,
+                                          "Richardson limit of default/200/400 panels", src)}
+
+
+_Q_NAMES = {"added_mass": "A", "damping": "B", "excitation": "F", "demihull_loads": "demihull loads"}
+
+
+def twin_against_converged() -> dict:
+    """The benchmark twin's default solution and its error estimate against the 400/800-panel
+    reference, and the gap-resonance locations (tests/test_accuracy.py)."""
+    import figures_measured as fm
+
+    ref = fm.twin_reference()
+    r = fm.twin_accuracy(ref)
+    src = "tests/reference/twin_converged.py (400/800 panels per body); tests/figures_measured.py; tests/test_accuracy.py"
+    out = {}
+    for q in fm.TWIN_QUANTITIES:
+        for f in ("worst", "median", "fine_worst"):
+            out[f"twin_{f}_{q}"] = _fig(100 * r[f"{f}_{q}"], "%", 2, "400/800-panel Richardson limit", src)
+        out[f"twin_honesty_{q}"] = _fig(r[f"honesty_{q}"], "", 2, "<= 1", src)
+        out[f"twin_vacuity_{q}"] = _fig(r[f"vacuity_{q}"], "", 2, "<= 1", src)
+    out["twin_two_level_estimate"] = _fig(max(r[f"two_level_{q}"] for q in fm.TWIN_QUANTITIES[:3]), "", 2,
+                                          "<= 1 would be sharp", src)
+    return out
+
+
+def twin_resonance_locations() -> dict:
+    """(slow: minutes) The finder's gap-resonance locations of the benchmark twin against the
+    reference's (tests/test_accuracy.py)."""
+    import figures_measured as fm
+
+    loc = fm.twin_resonance_locations()
+    src = "tests/reference/twin_converged.py; tests/figures_measured.py; tests/test_accuracy.py"
+    ref = "the reference's resonances (400/800 panels)"
+    return {"twin_resonance_extrapolated": _fig(100 * loc["extrapolated_worst"], "%", 2, ref, src),
+            "twin_resonance_one_level_min": _fig(100 * loc["one_level_min"], "%", 2, ref, src),
+            "twin_resonance_one_level_max": _fig(100 * loc["one_level_worst"], "%", 2, ref, src),
+            "twin_resonance_error_over_estimate": _fig(loc["error_over_estimate"], "", 2, "<= 2", src)}
+
+
+def odd_gap_resonance() -> dict:
+    """(slow: minutes) The benchmark twin's odd gap mode at the default panelling, against its converged location and
+    a pole fitted to the solver's response (tests/test_resonance.py)."""
+    import figures_measured as fm
+
+    sec, res = fm.twin_resonances()
+    r = fm.odd_gap_mode(res)
+    fit = fm.odd_mode_pole_fit(sec, res)
+    src = "benchmark twin, default panelling; tests/figures_measured.py; tests/test_resonance.py"
+    ref = f"converged lambda/B = {fm.ODD_LAM_CONVERGED}, Q = {fm.ODD_Q_CONVERGED} (141/200/283 panels)"
+    return {"odd_mode_lambda": _fig(r["lambda_over_b"], "", 5, ref, src),
+            "odd_mode_lambda_error": _fig(100 * r["lambda_error"], "%", 2, ref, src),
+            "odd_mode_q": _fig(r["q"], "", 4, ref, src),
+            "odd_mode_q_error": _fig(100 * r["q_error"], "%", 2, ref, src),
+            "odd_mode_fit_residual": _fig(fit["residual"], "", 1, "least-squares pole fit", src, kind="roundoff"),
+            "odd_mode_fit_half_width": _fig(100 * fit["half_width"], "%", 2, "least-squares pole fit", src)}
+
+
+def strip_panelling() -> dict:
+    """SWATH 4's largest section at the default strip panelling, one level (tests/test_panel_accuracy.py)."""
+    import figures_measured as fm
+
+    r = fm.strip_panelling_swath4()
+    src = (f"SWATH 4's largest section, {r['n_panels']} panels (strip panel rule), richardson=False; "
+           "tests/figures_measured.py; tests/test_panel_accuracy.py")
+    ref = "Richardson limit of 2N/4N panels, same rule"
+    return {"strip_panel_radiation": _fig(100 * r["radiation"], "%", 2, ref, src),
+            "strip_panel_diffraction": _fig(100 * r["diffraction"], "%", 2, ref, src),
+            "strip_panel_froude_krylov": _fig(100 * r["froude_krylov"], "%", 2, ref, src)}
+
+
+def cut_loads_hand() -> dict:
+    """Every standard, deck and strut cut against hand values (tests/test_cut_loads_closed_form.py)."""
+    import figures_measured as fm
+
+    r = fm.cut_loads_closed_form()
+    src = "box-section twin, prescribed pressure, mass and motions; tests/figures_measured.py; " \
+          "tests/test_cut_loads_closed_form.py"
+    ref = "closed-form hand values"
+    return {"cuts_hand_force": _fig(r["force_error"], "", 1, ref, src, kind="roundoff"),
+            "cuts_hand_moment_over_bound": _fig(r["moment_over_bound"], "", 2, "<= 1 (the midpoint rule's exact bound)",
+                                                src),
+            "cuts_hand_moment_bound": _fig(r["moment_bound"], "", 1, ref, src)}
+
+
+def prismatic_pipeline() -> dict:
+    """The strip pipeline on the prismatic twin mesh: strip against 2D times length, cut balance
+    (tests/test_analysis.py), mapped pressure and balanced load cases (tests/test_loadcases.py)."""
+    import figures_measured as fm
+    from test_loadcases import structured_mesh
+
+    a = fm.prismatic_analysis()
+    r = fm.prismatic_mesh_hull(a)
+    src = "prismatic twin mesh (4 stations, 40 panels); tests/figures_measured.py; tests/test_analysis.py"
+    out = {"mesh_strip_raos": _fig(r["raos"], "", 1, "2D model times the length (exact)", src, kind="roundoff"),
+           "mesh_strip_loads": _fig(r["loads"], "", 1, "2D model times the length (exact)", src, kind="roundoff"),
+           "mesh_cuts_p_against_q": _fig(r["p_against_q"], "", 1, "equations of motion", src, kind="roundoff")}
+    b = fm.prismatic_analysis(adapt=False, n_frequencies=16)
+    mesh = structured_mesh()
+    err = np.max([fm.mapped_pressure(b, mesh, m) for m in ("2d", "strip")], axis=0)
+    src = "prismatic twin, structured FE mesh; tests/figures_measured.py; tests/test_loadcases.py"
+    for k, name in enumerate(("sway", "heave", "roll")):
+        out[f"mapped_pressure_{name}"] = _fig(100 * err[k], "%", 2, "section forces times length", src)
+    _, _, rf, rm = fm.balanced_mesh_mass_cases(b)
+    out["balanced_cases_residual"] = _fig(max(rf, rm), "", 1, "equilibrium", src, kind="roundoff")
+    return out
+
+
+def ccx_small_decks() -> dict:
+    """Small decks run by ccx: two unconnected bodies, the shell pressure offset
+    (tests/test_deck_checks.py). Needs ccx."""
+    import figures_measured as fm
+
+    ccx = shutil.which("ccx")
+    if ccx is None:
+        raise SystemExit("validation_figures: ccx (CalculiX) is not on PATH; the deck figures need it")
+    src = "ccx 2.20; tests/figures_measured.py; tests/test_deck_checks.py"
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for bal in (True, False):
+            r = fm.two_components_reactions(ccx, Path(tmp) / f"b{bal}", bal)
+            name = "balanced" if bal else "unbalanced"
+            out[f"two_bodies_{name}"] = _fig(r["component_error"], "", 1, "each body's net load", src,
+                                             kind="roundoff")
+        for t in (0.01, 0.05):
+            r = fm.shell_offset_error(ccx, Path(tmp) / f"t{t}", t)
+            mm = int(round(t * 1000))
+            out[f"shell_offset_{mm}mm"] = _fig(r["offset"], "", 1, "exact resultant", src, kind="roundoff")
+            out[f"shell_no_offset_{mm}mm"] = _fig(100 * r["no_offset"], "%", 2, f"t/(2R) = {100 * t / 4:g} %", src)
+    return out
+
+
+def prism_strip_runs() -> dict:
+    """(slow: minutes) The prismatic twin's strip run against 4x panels, and its grid refinement at
+    every resonance (tests/test_accuracy.py)."""
+    import figures_measured as fm
+
+    a, ref = fm.prism_runs()
+    r = fm.prism_accuracy(a, ref)
+    g = fm.prism_grid_refinement(a)
+    src = "prismatic twin (4 stations), default panelling; tests/figures_measured.py; tests/test_accuracy.py"
+    ref4 = "the same run with 4x panels"
+    return {"prism_honesty": _fig(r["honesty"], "", 2, ref4, src),
+            "prism_worst_far": _fig(100 * r["worst_far"], "%", 2, ref4, src),
+            "prism_median_far_min": _fig(100 * r["median_far_min"], "%", 1, ref4, src),
+            "prism_median_far_max": _fig(100 * r["median_far_max"], "%", 1, ref4, src),
+            "prism_worst_near": _fig(100 * r["worst_near"], "%", 2, ref4, src),
+            "prism_refinement_worst": _fig(100 * g["worst"], "%", 2, "25 more points across each resonance", src),
+            "prism_refinement_peaks": _fig(g["checked"], "", 3, "25 more points across each resonance", src)}
+
+
+#: the SWATH 4 responses the validation page lists (response name, label)
+SWATH4_ROWS = (("crossdeck_midpoint/V2", "midpoint V2"), ("crossdeck_midpoint/M", "midpoint M"),
+               ("crossdeck_midpoint/V3", "midpoint V3"), ("motion/sway", "sway"), ("motion/heave", "heave"),
+               ("motion/roll", "roll"), ("motion/pitch", "pitch"), ("motion/yaw", "yaw"))
+
+
+def swath4_strip_accuracy() -> dict:
+    """(slow: minutes) SWATH 4's default strip run against 4x panels (tests/test_accuracy.py, slow)."""
+    import figures_measured as fm
+
+    r = fm.swath4_accuracy(*fm.swath4_against_4x())
+    src = "examples/swath4.toml at the defaults; tests/reference/swath4_4x.py; tests/figures_measured.py; " \
+          "tests/test_accuracy.py (slow)"
+    ref4 = "the same run with 4x panels"
+    out = {"swath4_honesty": _fig(r["honesty"], "", 2, ref4, src),
+           "swath4_worst": _fig(100 * r["worst"], "%", 2, ref4, src),
+           "swath4_estimate_over_actual_min": _fig(r["estimate_over_actual_min"], "", 2, ref4, src),
+           "swath4_estimate_over_actual_max": _fig(r["estimate_over_actual_max"], "", 2, ref4, src),
+           "swath4_frequencies": _fig(r["n_frequencies"], "", 3, ref4, src)}
+    other = [k for k in r["worst_by_response"] if not k.startswith(("crossdeck_midpoint/", "motion/"))]
+    out["swath4_other_cuts_worst"] = _fig(100 * max(r["worst_by_response"][k] for k in other), "%", 2, ref4, src)
+    for name, _ in SWATH4_ROWS:
+        key = name.replace("crossdeck_", "").replace("/", "_")
+        out[f"swath4_worst_{key}"] = _fig(100 * r["worst_by_response"][name], "%", 2, ref4, src)
+    return out
+
+
+def swath4_grid_refinement() -> dict:
+    """(slow: minutes) SWATH 4's adaptive grid at every resonance (tests/test_accuracy.py, slow)."""
+    import figures_measured as fm
+
+    r = fm.swath4_grid_refinement()
+    src = "examples/swath4.toml at the defaults; tests/figures_measured.py; tests/test_accuracy.py (slow)"
+    ref = "25 more points across each resonance"
+    return {"swath4_refinement_worst": _fig(100 * r["worst"], "%", 2, ref, src, response=r["worst_response"]),
+            "swath4_refinement_peaks": _fig(r["checked"], "", 3, ref, src),
+            "swath4_roll_q": _fig(r["roll_q"], "", 2, ref, src)}
+
+
+def fe_segment_ccx() -> dict:
+    """(slow: a minute) CalculiX on the SWATH 4 hull segment of examples/fe_segment.py
+    (tests/test_fe_end_to_end.py)."""
+    import figures_measured as fm
+
+    ccx = shutil.which("ccx")
+    if ccx is None:
+        raise SystemExit("validation_figures: ccx (CalculiX) is not on PATH; the segment figures need it")
+    with tempfile.TemporaryDirectory() as tmp:
+        r = fm.fe_segment(ccx, Path(tmp))
+    src = "examples/fe_segment.py, 6 m segment of SWATH 4; tests/figures_measured.py; tests/test_fe_end_to_end.py"
+    out = {"segment_reactions": _fig(100 * r["reaction_ratio"], "%", 2, "pressure resultant", src)}
+    for k in ("V2", "V3", "M"):
+        out[f"segment_section_{k}"] = _fig(100 * r["rel_error_ccx_vs_2d"][k], "%", 2,
+                                           "computed loads (2D model)", src)
+    return out
+
+
 CHEAP = (green_free_surface, ursell_circle, benchmark_twin, mirrored_twin, table4, twin_2d_cuts,
-         long_waves_and_prismatic_strip, panel_mesh_swath4)
+         long_waves_and_prismatic_strip, panel_mesh_swath4, green_integrals, gap_lid, twin_convergence,
+         twin_against_converged, strip_panelling, cut_loads_hand, prismatic_pipeline, ccx_small_decks)
+#: the figures of tests that take minutes: ``--checks`` recomputes them; otherwise each keeps its
+#: stored value and the date it was measured
+SLOW_CHECKS = (irregular_frequency, odd_gap_resonance, twin_resonance_locations, prism_strip_runs,
+               swath4_strip_accuracy, swath4_grid_refinement, fe_segment_ccx)
 
 
 # -- slow figures: from a `swath-fe run examples/swath4.toml --compare` directory -------------------
@@ -433,11 +706,15 @@ def agrees(stored: dict, new: dict) -> bool:
                                                                 - stored["digits"] + 1)
 
 
-def compute(slow_dir: Path | None = None) -> dict:
+def compute(slow_dir: Path | None = None, checks: bool = False, only: list[str] | None = None) -> dict:
+    """The figures: the cheap set, with ``checks`` the slow tests' set (:data:`SLOW_CHECKS`), with
+    ``slow_dir`` the strip/3D and ccx tables; ``only``: just the named functions of either set."""
     figures = {}
-    for f in CHEAP:
+    for f in CHEAP + SLOW_CHECKS:
+        if (only and f.__name__ not in only) or (not only and f not in CHEAP and not checks):
+            continue
         for k, v in f().items():
-            figures[k] = {**v, "cheap": True}
+            figures[k] = {**v, "cheap": f in CHEAP}
     if slow_dir is not None:
         for f in (strip_3d_table, ccx_table):
             for k, v in f(slow_dir).items():
@@ -477,6 +754,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--slow", type=Path, metavar="RUN_DIR",
                     help="output directory of `swath-fe run examples/swath4.toml --compare`")
+    ap.add_argument("--checks", action="store_true",
+                    help="also the figures of the slow tests (minutes: the SWATH 4 accuracy runs, the segment ccx run)")
+    ap.add_argument("--only", nargs="+", metavar="NAME", help="compute only these figure functions")
     ap.add_argument("--write", action="store_true", help=f"store the figures in {FIGURES.relative_to(ROOT)}")
     ap.add_argument("--readme", action="store_true", help="print the README's validation table")
     ap.add_argument("--compare-config", type=Path, metavar="PATH",
@@ -490,7 +770,7 @@ def main(argv=None) -> int:
         print(readme_table(stored))
         return 0
     today = _dt.date.today().isoformat()
-    new = compute(args.slow)
+    new = compute(args.slow, checks=args.checks, only=args.only)
     merged = dict(stored)
     for k, v in new.items():
         merged[k] = {**v, "measured": today}
@@ -499,6 +779,9 @@ def main(argv=None) -> int:
         print(f"{k:<48} {fmt(v):>14}{flag}")
     if args.write:
         FIGURES.parent.mkdir(parents=True, exist_ok=True)
+        # re-read: another run may have stored other figures meanwhile; this one replaces its own
+        merged = {**(json.loads(FIGURES.read_text())["figures"] if FIGURES.exists() else {}),
+                  **{k: {**v, "measured": today} for k, v in new.items()}}
         text = json.dumps({"generated_by": "benchmarks/validation_figures.py", "figures": merged}, indent=1,
                           sort_keys=True)
         tmp = FIGURES.with_suffix(".json.tmp")

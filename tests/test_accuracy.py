@@ -19,100 +19,58 @@ import numpy as np
 import pytest
 
 from swath_fe.hydro import Section, solve
-from swath_fe.hydro.resonance import find_resonances
 from swath_fe.hydro.shapes import circle_strut
+
+import figures_measured as fm
 
 REF_FILE = Path(__file__).parent / "reference" / "twin_converged.json"
 QUANTITIES = ("added_mass", "damping", "excitation", "demihull_loads")
 
 
-def _decode(v):
-    if isinstance(v, dict):
-        return np.asarray(v["real"]) + 1j * np.asarray(v["imag"])
-    return np.asarray(v)
+_decode = fm._decode
+_flat, _live_scale, _floor_error = fm._flat, fm._live_scale, fm.floor_error
 
 
 @pytest.fixture(scope="module")
 def ref():
-    d = json.loads(REF_FILE.read_text())
-    out = {k: _decode(d[k]) for k in QUANTITIES}
-    out["lam"] = np.asarray(d["lambda_over_b"])
-    out["b"], out["g"] = d["b"], d["g"]
-    out["resonances"] = d["resonances"]
-    lam_res = np.array([2 * np.pi * d["g"] / r["omega"] ** 2 / d["b"] for r in d["resonances"]])
-    out["judged"] = np.all(np.abs(out["lam"][:, None] / lam_res[None, :] - 1.0) > 0.03, axis=1)
-    return out
+    return fm.twin_reference()
 
 
 @pytest.fixture(scope="module")
 def default(ref):
     """The default solution (Richardson from 50 and 100 panels per body, the
     three-level error estimate with 25)."""
-    w = np.sqrt(2 * np.pi * ref["g"] / (ref["lam"] * ref["b"]))
-    s = solve(Section(circle_strut(), mirror=True), w)
-    pos = s.panels.positive_side
-    val = {"added_mass": s.added_mass, "damping": s.damping, "excitation": s.excitation,
-           "demihull_loads": np.stack([s.force(k, pos) for k in range(5)], axis=1)}
-    err = {"added_mass": s.error["added_mass"], "damping": s.error["damping"], "excitation": s.error["excitation"],
-           "demihull_loads": np.stack([s.force_error(k, pos) for k in range(5)], axis=1)}
-    return s, val, err
+    return fm.twin_default(ref)
 
 
-def _flat(a, n):
-    return np.asarray(a).reshape(n, -1)
-
-
-def _live_scale(r):
-    scale = np.max(np.abs(r), axis=0)
-    return scale, scale > 1e-6 * scale.max()  # entries that vanish by symmetry carry only noise
+@pytest.fixture(scope="module")
+def accuracy(ref, default):
+    """The figures of the validation page (tests/figures_measured.py: twin_accuracy)."""
+    return fm.twin_accuracy(ref, default)
 
 
 @pytest.mark.parametrize("key", QUANTITIES)
-def test_error_estimate_is_honest_on_the_twin_section(ref, default, key):
+def test_error_estimate_is_honest_on_the_twin_section(accuracy, key):
     # |actual error| <= 2 x estimate + 0.5 % of the quantity's largest value,
     # at every judged frequency and for every entry.
-    _, val, err = default
-    n = ref["lam"].size
-    j = ref["judged"]
-    r, x, e = _flat(ref[key], n)[j], _flat(val[key], n)[j], _flat(err[key], n)[j]
-    scale, live = _live_scale(r)
-    actual = np.abs(x - r)[:, live]
-    bound = 2 * e[:, live] + 0.005 * scale[live]
-    worst = np.max(actual / bound)
-    assert worst <= 1.0, (key, worst)
+    assert accuracy[f"honesty_{key}"] <= 1.0, (key, accuracy[f"honesty_{key}"])
     # ... and the estimate is not vacuous: it stays within 20 x the actual
     # error plus the same floor (it estimates the fine level's error).
-    assert np.max(e[:, live] / (20 * actual + 0.005 * scale[live])) <= 1.0, key
-
-
-def _floor_error(x, r):
-    scale, live = _live_scale(r)
-    return (np.abs(x - r) / np.maximum(np.abs(r), 0.1 * scale))[:, live]
+    assert accuracy[f"vacuity_{key}"] <= 1.0, key
 
 
 @pytest.mark.parametrize("key", QUANTITIES)
-def test_default_is_more_accurate_than_its_fine_level(ref, default, key):
+def test_default_is_more_accurate_than_its_fine_level(accuracy, key):
     # The extrapolation removes the h^2 term: the default is several times
     # closer to the converged solution than its own 100-panel level, whose
     # worst error (floor 10 %) is 1.5-2.9 % (4-13 % with the previous, un-nested default).
-    s, val, _ = default
-    fine = s.levels[1]
-    pos = fine.panels.positive_side
-    fv = {"added_mass": fine.added_mass, "damping": fine.damping, "excitation": fine.excitation,
-          "demihull_loads": np.stack([fine.force(k, pos) for k in range(5)], axis=1)}[key]
-    n = ref["lam"].size
-    j = ref["judged"]
-    e_x = _floor_error(_flat(val[key], n)[j], _flat(ref[key], n)[j])
-    e_f = _floor_error(_flat(fv, n)[j], _flat(ref[key], n)[j])
-    assert np.max(e_x) < 0.4 * np.max(e_f), (key, np.max(e_x), np.max(e_f))
-    assert np.median(e_x) < 0.25 * np.median(e_f), (key, np.median(e_x), np.median(e_f))
+    r = accuracy
+    assert r[f"worst_{key}"] < 0.4 * r[f"fine_worst_{key}"], (key, r)
+    assert r[f"median_{key}"] < 0.25 * r[f"fine_median_{key}"], (key, r)
 
 
-def test_default_within_two_percent_of_converged(ref, default):
-    _, val, _ = default
-    n = ref["lam"].size
-    j = ref["judged"]
-    worst = {k: float(np.max(_floor_error(_flat(val[k], n)[j], _flat(ref[k], n)[j]))) for k in QUANTITIES}
+def test_default_within_two_percent_of_converged(accuracy):
+    worst = {k: accuracy[f"worst_{k}"] for k in QUANTITIES}
     assert max(worst.values()) < 0.02, worst
 
 
@@ -122,28 +80,16 @@ def test_extrapolated_resonance_locations(ref):
     # the single 100-panel level is 0.026-0.038 % off, 0.08-0.10 % with the
     # previous un-nested default; wavelengths err twice as much).
     # (The finder scans each reference resonance's +-1 % window here; the
-    # whole band is scanned in test_resonance.py.)
-    sec = Section(circle_strut(), mirror=True)
-    for c in ref["resonances"]:
-        found = [r for r in find_resonances(sec, 0.99 * c["omega"], 1.01 * c["omega"], n_scan=8)
-                 if r.symmetry == c["symmetry"]]
-        assert len(found) == 1, (c, found)
-        r = found[0]
-        assert abs(r.omega_extrapolated / c["omega"] - 1) < 5e-4, (r, c)
-        # The estimate covers the actual error of the location.
-        assert abs(r.omega_extrapolated - c["omega"]) <= 2 * r.omega_error
-        assert abs(r.omega / c["omega"] - 1) > abs(r.omega_extrapolated / c["omega"] - 1)
+    # whole band is scanned in test_resonance.py; tests/figures_measured.py.)
+    r = fm.twin_resonance_locations(ref)
+    assert r["min_found"] == r["max_found"] == 1, r
+    assert r["extrapolated_worst"] < 5e-4, r
+    # The estimate covers the actual error of the location.
+    assert r["error_over_estimate"] <= 2, r
+    assert r["one_level_worse_everywhere"] == 1.0, r
 
 
 # -- the three-level estimate -------------------------------------------------------
-
-from swath_fe.hydro.richardson import EXTRAPOLANT_ORDER, combine, three_level_error  # noqa: E402
-
-
-def _levels(q_star, a, b, p_next):
-    """q(h) = q* + a h^2 + b h^p at h = 1, 2, 4 (fine, mid, coarsest)."""
-    return [q_star + a * h**2 + b * h**p_next for h in (1.0, 2.0, 4.0)]
-
 
 def test_three_level_estimate_is_exact_for_the_next_order_term():
     # With q(h) = q* + a h^2 + b h^3 the extrapolant x(h) = q(h) + (q(h) -
@@ -225,24 +171,15 @@ def test_three_level_solutions_merge_and_take_consistently():
         a.merged(solve(sec, w[[1, 3]], error_levels=2))
 
 
-def test_the_third_level_makes_the_estimate_sharp(ref, default):
+def test_the_third_level_makes_the_estimate_sharp(accuracy):
     # Why three levels: the default extrapolant is so much better than its
     # fine level that the two-level estimate (which measures the fine level's
     # error) exceeds 20 x the actual error + 0.5 % of the maximum (measured
-    # 1.1-1.4 x that bound for A and F), while the three-level estimate stays
+    # 0.9-1.4 x that bound for A, B and F), while the three-level estimate stays
     # below 0.11 x it for every quantity (test_error_estimate_is_honest...).
-    s, val, err = default
-    coarse, fine = s.levels
-    n = ref["lam"].size
-    j = ref["judged"]
-    worst2 = {}
-    for key in ("added_mass", "damping", "excitation"):
-        e2 = combine(getattr(fine, key), getattr(coarse, key), s.richardson_weight)[1]
-        r, x = _flat(ref[key], n)[j], _flat(val[key], n)[j]
-        scale, live = _live_scale(r)
-        floor = 20 * np.abs(x - r)[:, live] + 0.005 * scale[live]
-        worst2[key] = float(np.max(_flat(e2, n)[j][:, live] / floor))
-        assert np.max(_flat(err[key], n)[j][:, live] / floor) < 0.2, key
+    worst2 = {k: accuracy[f"two_level_{k}"] for k in ("added_mass", "damping", "excitation")}
+    for key in worst2:
+        assert accuracy[f"vacuity_{key}"] < 0.2, key
     assert max(worst2.values()) > 1.0, worst2
 
 
@@ -259,28 +196,15 @@ from swath_fe.mass import MassConfig  # noqa: E402
 PRISM = PrismaticTwin(length=40.0, yc=6.0, zc=-4.0, radius=1.5, width=0.8, top=4.0, n_arc=120)
 
 
-def _responses(a):
-    """name -> (value (n_omega,) complex, error estimate (n_omega,) float)."""
-    out = {f"{c}/{k}": (a.loads.total(c, k), a.loads.error(c, k)) for c in STANDARD_CUTS for k in COMPONENTS}
-    out.update({f"motion/{m}": (a.motions[m], a.motions.error(m)) for m in a.motions.modes})
-    return out
+_responses = fm.responses
 
 
 @pytest.fixture(scope="module")
 def prism_runs():
     """The prismatic twin strip run at the default panelling (Richardson
     from 30 and 60 panels) and the same run with 4x panels (120/240) on the
-    same frequencies."""
-    v, f = PRISM.mesh()
-    hull = Hull.from_mesh(v, f, source="prismatic twin")
-    # Wavelengths 6-120 m (B_m = 15 m, the overall beam): the heave resonance
-    # inside, the roll resonance beyond (the SWATH 4 test has it).
-    st = AnalysisSettings(neutral_axis_height=3.0, n_stations=4, n_frequencies=40,
-                          lambda_over_bm=(0.4, 8.0), workers=1)
-    mass = MassConfig(z_g=-1.0)
-    a = analyse(hull, st, mass)
-    ref = analyse(hull, replace(st, n_panels=4 * st.n_panels, omega=a.omega), mass)
-    return a, ref
+    same frequencies (tests/figures_measured.py)."""
+    return fm.prism_runs()
 
 
 def test_strip_estimate_is_honest_and_the_default_accurate(prism_runs):
@@ -289,28 +213,12 @@ def test_strip_estimate_is_honest_and_the_default_accurate(prism_runs):
     # the gap resonances): |x - x_4x| <= 2 e + 0.5 % of max |x_4x|.
     # Accuracy: within 2 % of the 4x run (floor 10 % of the maximum) at the
     # judged frequencies farther than 3 % from a motion resonance (measured
-    # worst 0.6 %).  Inside the band of the Q = 390 heave resonance the
-    # default is 10 % off at the peak (a pole whose damping nearly vanishes;
-    # the estimate covers it): not asserted, see README.
-    a, ref = prism_runs
-    j = judged_frequencies(a.omega, a.stations, a.resonances)
-    lam = a.wavelength
-    far = j.copy()
-    for r in a.motion_resonances:
-        far &= np.abs(lam / (2 * np.pi * 9.81 / r.omega**2) - 1.0) > 0.03
-    assert far.sum() > 10
-    r4 = _responses(ref)
-    worst_honesty, worst_err = {}, {}
-    for name, (x, e) in _responses(a).items():
-        if name in ("motion/pitch", "motion/yaw"):
-            continue  # zero by the fore-aft symmetry of the prismatic hull (rounding noise)
-        r = r4[name][0]
-        top = np.abs(r[j]).max()
-        d = np.abs(x - r)
-        worst_honesty[name] = float(np.max(d[j] / (2 * e[j] + 0.005 * top)))
-        worst_err[name] = float(np.max(d[far] / np.maximum(np.abs(r[far]), 0.1 * top)))
-    assert max(worst_honesty.values()) <= 1.0, worst_honesty
-    assert max(worst_err.values()) < 0.02, worst_err
+    # worst 0.6 %).  Inside the band of the heave resonance the default is
+    # less accurate (the estimate covers it): not asserted, see the validation page.
+    r = fm.prism_accuracy(*prism_runs)
+    assert r["n_far"] > 10
+    assert r["honesty"] <= 1.0, r["honesty_by_response"]
+    assert r["worst_far"] < 0.02, r["worst_far_by_response"]
 
 
 def test_estimates_are_stored_and_reported(prism_runs, tmp_path):
@@ -337,17 +245,6 @@ def test_grid_refinement_keeps_the_resonance_peaks(prism_runs):
     # Peak heights of every response at every reported resonance (gap
     # resonances and motion resonances, with their Q) change by less than 1 %
     # when 25 more points are placed across each of them (+-3 half-widths).
-    a, _ = prism_runs
-    # (This hull's roll period lies beyond its grid; the SWATH 4 test below
-    # has the roll resonance.)
-    assert {(r.mode, r.model) for r in a.motion_resonances} >= {("heave", "strip"), ("heave", "2d")}
-    assert all(r.q_factor > 1 for r in a.motion_resonances)
-    res = [(r.omega, r.half_width) for r in a.resonances if a.omega[0] < r.omega < a.omega[-1]]
-    res += [(r.omega, r.half_width) for r in a.motion_resonances]
-    extra = np.concatenate([w + hw * np.linspace(-3, 3, 25) for w, hw in res])
-    b = analyse(a.hull, replace(a.settings, omega=np.union1d(a.omega, extra)), MassConfig(z_g=-1.0))
-    ra, rb = _responses(a), _responses(b)
-    checked = 0
     # Peaks as the SWATH 4 test below reads them, within one half-width of
     # the resonance: the maxima of the refined curve there (above 10 % of the
     # response's largest value, and its largest value within one
@@ -357,23 +254,15 @@ def test_grid_refinement_keeps_the_resonance_peaks(prism_runs):
     # damping (issue 25) the heave pole is several times wider, and its
     # +-3 half-width window reaches the midpoint V2's rise to its
     # diffraction peak (1.65e6 against 2.05e6 N/m at the window's edge) and
-    # the sway's own maximum.
-    for w, hw in res:
-        for name in ra:
-            if name in ("motion/pitch", "motion/yaw"):
-                continue  # zero by the fore-aft symmetry of the prismatic hull (rounding noise)
-            mb = np.abs(rb[name][0])
-            # a peak: the refined curve's largest value within one half-width of it
-            # (a ripple on a flank, below the curve a half-width away, is not one)
-            peaks = [k for k in range(1, b.omega.size - 1) if abs(b.omega[k] - w) <= hw
-                     and mb[k] >= mb[np.abs(b.omega - b.omega[k]) <= hw].max() and mb[k] >= 0.1 * mb.max()]
-            for k in peaks:
-                near = np.abs(a.omega - b.omega[k]) <= hw
-                assert near.any(), (name, w, b.omega[k])  # a peak the default grid has no sample on
-                ha = np.abs(ra[name][0][near]).max()
-                checked += 1
-                assert abs(ha - mb[k]) <= 0.01 * mb[k], (name, w, ha, mb[k])
-    assert checked >= 5  # 6 peaks within one half-width of the (now damped) resonances
+    # the sway's own maximum.  (This hull's roll period lies beyond its grid;
+    # the SWATH 4 test below has the roll resonance.)
+    a, _ = prism_runs
+    r = fm.prism_grid_refinement(a)
+    assert set(r["motion_resonances"]) >= {("heave", "strip"), ("heave", "2d")}
+    assert r["min_q"] > 1
+    assert r["unsampled"] == 0  # no peak the default grid has no sample on
+    assert r["checked"] >= 5  # 6 peaks within one half-width of the (now damped) resonances
+    assert r["worst"] <= 0.01, r
 
 
 # -- SWATH 4 (slow): the default run against 4x panels ----------------------------
@@ -394,16 +283,7 @@ def swath4_against_4x():
     reference (tests/reference/swath4_4x.py: the same run with 4x panels on
     the judged frequencies of the default grid, above 1.7 overall beams and
     3 % from the gap resonances)."""
-    import hashlib
-
-    assert SWATH4_REF.exists(), ("the 4x-panel SWATH 4 reference is missing: run "
-                                 ".venv/bin/python tests/reference/swath4_4x.py (about 5 CPU minutes)")
-    doc = json.loads(SWATH4_REF.read_text())
-    hull, settings, mass, cfg = _swath4()
-    digest = hashlib.sha256((ROOT / "examples" / cfg["hull"]["file"]).read_bytes()).hexdigest()
-    assert digest == doc["hull_sha256"], "the SWATH 4 hull changed: rerun tests/reference/swath4_4x.py"
-    a = analyse(hull, replace(settings, omega=np.asarray(doc["omega"])), mass)
-    return a, {name: _decode(v) for name, v in doc["responses"].items()}
+    return fm.swath4_against_4x()
 
 
 @pytest.mark.slow
@@ -422,19 +302,13 @@ def test_swath4_estimate_is_honest_and_the_default_accurate(swath4_against_4x):
     # issue 25 (0.2 x the fine level's + 1e-4 of the maximum; it was 0.07 x
     # with the fine level's own).  The previous rule (counts re-rounded at every
     # station, levels not nested) had yaw 7.8 % off at 66 m.
-    a, ref = swath4_against_4x
-    worst_honesty, worst_err = {}, {}
-    for name, (x, e) in _responses(a).items():
-        r = ref[name]
-        top = np.abs(r).max()
-        d = np.abs(x - r)
-        worst_honesty[name] = float(np.max(d / (2 * e + 0.005 * top)))
-        worst_err[name] = float(np.max(d / np.maximum(np.abs(r), 0.1 * top)))
+    r = fm.swath4_accuracy(*swath4_against_4x)
+    worst_err, worst_honesty = r["worst_by_response"], r["honesty_by_response"]
     print("SWATH 4 default against 4x panels: worst error "
           + ", ".join(f"{k} {v:.2%}" for k, v in sorted(worst_err.items(), key=lambda t: -t[1])[:4])
           + f"; honesty {max(worst_honesty.values()):.2f} ({max(worst_honesty, key=worst_honesty.get)})")
-    assert max(worst_honesty.values()) <= 1.0, worst_honesty
-    assert max(worst_err.values()) < 0.02, worst_err
+    assert r["honesty"] <= 1.0, worst_honesty
+    assert r["worst"] < 0.02, worst_err
 
 
 @pytest.mark.slow
@@ -453,31 +327,11 @@ def test_swath4_grid_refinement_keeps_every_resonance_peak():
     # the last sample inside.  Measured that way the V2 "peak" grew 8.5 %;
     # its one true maximum there, 3.725e6 N/m at 0.6155 rad/s, is on the
     # default grid within 0.001 %.)
-    hull, settings, mass, _ = _swath4()
-    a = analyse(hull, settings, mass)
-    modes = {(r.mode, r.model) for r in a.motion_resonances}
-    assert {("roll", "strip"), ("heave", "strip")} <= modes, modes
-    roll = next(r for r in a.motion_resonances if r.mode == "roll" and r.model == "strip")
+    r = fm.swath4_grid_refinement()
+    assert {("roll", "strip"), ("heave", "strip")} <= set(r["motion_resonances"]), r
     # Reported with its Q (about 2500 in potential flow; lower with viscous roll damping).
-    assert 1.0 < roll.q_factor < np.inf
-    res = [(r.omega, r.half_width) for r in a.resonances if a.omega[0] < r.omega < a.omega[-1]]
-    res += [(r.omega, r.half_width) for r in a.motion_resonances]
-    extra = np.concatenate([w + hw * np.linspace(-3, 3, 25) for w, hw in res])
-    b = analyse(hull, replace(settings, omega=np.union1d(a.omega, extra)), mass)
-    ra, rb = _responses(a), _responses(b)
-    checked, worst = 0, {}
-    for w, hw in res:
-        for name in ra:
-            mb = np.abs(rb[name][0])
-            peaks = [k for k in range(1, b.omega.size - 1) if abs(b.omega[k] - w) <= 3 * hw
-                     and mb[k] >= mb[k - 1] and mb[k] >= mb[k + 1] and mb[k] >= 0.1 * mb.max()]
-            for k in peaks:
-                near = np.abs(a.omega - b.omega[k]) <= hw
-                assert near.any(), (name, w, b.omega[k])  # a peak the default grid has no sample on
-                ha = np.abs(ra[name][0][near]).max()
-                checked += 1
-                worst[name] = max(worst.get(name, 0.0), abs(ha / mb[k] - 1.0))
-    print(f"SWATH 4 resonance peaks: {checked} checked, worst change {max(worst.values()):.3%} "
-          f"({max(worst, key=worst.get)})")
-    assert checked >= 10
-    assert max(worst.values()) < 0.01, worst
+    assert 1.0 < r["roll_q"] < np.inf
+    print(f"SWATH 4 resonance peaks: {r['checked']} checked, worst change {r['worst']:.3%} ({r['worst_response']})")
+    assert r["unsampled"] == 0  # no peak the default grid has no sample on
+    assert r["checked"] >= 10
+    assert r["worst"] < 0.01, r

@@ -10,6 +10,7 @@ near-trapped gap resonances.
 import numpy as np
 import pytest
 
+import figures_measured as fm
 from helpers_geometry import PrismaticTwin
 from swath_fe.analysis import AnalysisSettings, analyse
 from swath_fe.geometry import Hull
@@ -44,17 +45,15 @@ def adaptive(hull):
 
 def test_prismatic_hull_strip_equals_2d_times_length(adaptive):
     a = adaptive
-    assert a.strips.n_unique == 1
+    r = fm.prismatic_mesh_hull(a)  # the validation page's figures (tests/figures_measured.py)
+    assert r["n_unique"] == 1
     # Round-off: measured 2.9e-14 (RAOs) and 1.4e-14 (loads).
-    assert np.max(np.abs(a.motions.rao[:, :3] - a.motions_2d.rao)) < 1e-12 * np.abs(a.motions_2d.rao).max()
-    rel = np.abs(a.loads.integrated - a.loads_2d.integrated).max() / np.abs(a.loads_2d.integrated).max()
-    assert rel < 1e-12
+    assert r["raos"] < 1e-12 and r["loads"] < 1e-12, r
     assert a.loads_2d.length == pytest.approx(TWIN.length, rel=1e-3)  # equivalent length = V / A
 
 
 def test_integrated_cut_loads_balance(adaptive):
-    L = adaptive.loads
-    assert np.max(np.abs(L.from_p - L.from_q)) < 1e-11 * np.abs(L.from_p).max()  # measured 3.5e-13
+    assert fm.prismatic_mesh_hull(adaptive)["p_against_q"] < 1e-11  # measured 3.5e-13
 
 
 def test_adaptive_grid_resolves_the_gap_resonance_and_the_diffraction_peak(hull, adaptive):

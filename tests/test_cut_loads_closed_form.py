@@ -194,8 +194,8 @@ def port_part(cut):
 
 
 # ---------------------------------------------------------------- the case
-@pytest.fixture(scope="module")
-def box_case():
+def make_box_case():
+    """(solution with the prescribed pressures, motions with the prescribed RAOs)."""
     sec = Section(CONTOUR, mirror=True, n_panels=200)
     sol = solve(sec, OMEGA, **SINGLE_LEVEL)
     pan = sol.panels
@@ -204,6 +204,11 @@ def box_case():
     sol = replace(sol, pressure=p)  # prescribed in place of the solver's
     mot = replace(solve_2d(sol, MASS), rao=RAO)  # prescribed motions
     return sol, mot
+
+
+@pytest.fixture(scope="module")
+def box_case():
+    return make_box_case()
 
 
 CUTS = (Cut.standard() + Cut.along_deck(DECK_Y[1:]) + Cut.along_strut(STRUT_Z))

@@ -18,6 +18,7 @@ from swath_fe.loadcases import LoadCase, LoadCaseSet, TargetMesh
 from swath_fe.loadcases.mapping import balance_acceleration
 from swath_fe_plugins.fe_decks import connected_components, plan_supports
 from swath_fe_plugins.calculix import read_ccx_node_forces, read_ccx_reactions
+import figures_measured as fm
 from conftest import ccx_or_skip
 from deck_check import deck_loads, run_ccx
 from test_exporters import box_mesh
@@ -92,32 +93,20 @@ def test_refuse_names_the_components_and_bad_supports_are_errors():
 
 @pytest.mark.parametrize("balanced", [True, False])
 def test_two_components_each_supported_reactions_match_deck_cards(ccx, tmp_path, balanced):
-    mesh, _ = two_boxes()
-    cs = wave_cases(mesh, balanced=balanced)
-    ex.export(cs, tmp_path, formats=["calculix", "nastran"], basename="job")
+    r = fm.two_components_reactions(ccx, tmp_path, balanced)  # the validation page's figure
     deck = (tmp_path / "job.inp").read_text()
     assert "2 connected component(s)" in deck and "NSET=SUPPORTS_C2" in deck
     assert sum(line.startswith("SPC1") for line in (tmp_path / "job.bdf").read_text().splitlines()) == 6
-    dat = run_ccx(ccx, tmp_path, "job")
-    total = read_ccx_reactions(dat)
-    per = [read_ccx_reactions(dat, nset=f"SUPPORTS_C{k}") for k in (1, 2)]
-    steps, model = deck_loads(tmp_path / "job.inp")
-    plan = plan_supports(cs)
-    for k, (case, st) in enumerate(zip(cs.cases, steps), start=1):
-        P = np.linalg.norm(st.pressure_force)
-        # the deck's cards state the container's loads (independent integration)
-        assert np.allclose(st.force, case.residual_force, atol=1e-9 * case.equilibrium.load_scale)
-        assert np.allclose(total[k], -st.force, rtol=0, atol=max(RTOL * P, 1e-3)), (k, total[k], st.force)
-        if balanced:
-            assert np.linalg.norm(total[k]) < 0.01 * P
-        # each component on its own supports carries minus its own net load
-        for comp, r in zip(plan.components, per):
-            sel = np.isin(np.arange(mesh.n_faces), comp.faces)
-            f_comp = -(case.face_pressure[sel, None] * mesh.face_vector_areas[sel]).sum(axis=0) \
-                + np.asarray(case.nodal_force)[comp.nodes].sum(axis=0)
-            assert np.allclose(r[k], -f_comp, rtol=0, atol=RTOL * P * 10), (k, comp.index, r[k], f_comp)
-            if balanced:
-                assert np.linalg.norm(f_comp) > 0.05 * P  # the parts alone are not balanced
+    assert r["n_components"] == 2
+    # the deck's cards state the container's loads (independent integration)
+    assert r["cards"] < 1e-9, r
+    # the supports carry minus the deck's net load; each component on its own supports
+    # carries minus its own net load (ccx prints 7 digits)
+    assert r["total_error"] < RTOL, r
+    assert r["component_error"] < 10 * RTOL, r
+    if balanced:
+        assert r["reaction"] < 0.01, r
+        assert r["component_share"] > 0.05, r  # the parts alone are not balanced
 
 
 def curved_panel(t):
@@ -140,17 +129,9 @@ def test_shell_offset_puts_the_pressure_on_the_meshed_surface(ccx, tmp_path, t):
     about t/(2R) (0.24 % at 10 mm, 1.2 % at 50 mm, measured; 95 % of t/(2R) here, as a
     quarter of the panel is unloaded); with
     OFFSET=-0.5 that face is the meshed surface and the resultant is exact."""
-    cs = curved_panel(t)
-    applied = cs.cases[0].residual_force
-    errs = {}
-    for off in (0.0, -0.5):
-        d = tmp_path / f"o{off}"
-        d.mkdir()
-        ex.export(cs, d, formats=["calculix"], basename="j", options={"calculix": {"offset": off}})
-        r = read_ccx_reactions(run_ccx(ccx, d, "j"))[1]
-        errs[off] = np.linalg.norm(r + applied) / np.linalg.norm(applied)
-    assert errs[-0.5] < 1e-5
-    assert errs[0.0] == pytest.approx(t / (2 * 2.0), rel=0.1)  # the error the offset removes
+    r = fm.shell_offset_error(ccx, tmp_path, t)  # the validation page's figure
+    assert r["offset"] < 1e-5, r
+    assert r["no_offset"] == pytest.approx(t / (2 * 2.0), rel=0.1), r  # the error the offset removes
 
 
 def test_loaded_supports_are_accounted(ccx, tmp_path):

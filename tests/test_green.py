@@ -8,12 +8,11 @@ adaptive quadrature of the point values.
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
 from scipy.special import exp1
 
 from swath_fe.hydro.green import ScaledU, green, green_gradient, u_and_ulog
-from swath_fe.hydro.influence import WaveInfluence, rankine
-from swath_fe.hydro.section import PanelSet
+
+import figures_measured as fm
 
 
 def test_u_matches_scipy_over_the_second_quadrant():
@@ -45,25 +44,13 @@ def test_scaled_u_matches_the_pointwise_function():
     assert np.allclose(U[:, -1], -0.5772156649015329 - np.log(K), rtol=1e-14)
 
 
-@pytest.mark.parametrize("zeta,Y", [(-0.5, 0.7), (-1.2, -2.0), (-0.1, 3.0), (-2.0, 0.0), (-0.05, 0.02)])
+@pytest.mark.parametrize("zeta,Y", fm.GREEN_PV_CASES)
 def test_principal_value_integral_closed_form(zeta, Y):
-    K = 1.3
-
-    def f(k):
-        return np.exp(k * zeta) * np.cos(k * Y)
-
-    a, _ = quad(f, 0, 3 * K, weight="cauchy", wvar=K, limit=400)
-    b, _ = quad(lambda k: f(k) / (k - K), 3 * K, np.inf, limit=800)
-    pv = a + b
-    # G = ln(r/r1) - 2 PV - 2 pi i exp(K zeta) cos(K Y): recover PV from G.
-    xi, eta = 0.0, -0.3
-    y, z = xi + Y, zeta - eta
-    G = green(y, z, xi, eta, K)
-    r = np.hypot(Y, z - eta)
-    r1 = np.hypot(Y, zeta)
-    pv_from_G = -(G.real - np.log(r / r1)) / 2
-    assert pv_from_G == pytest.approx(pv, rel=1e-9, abs=1e-10)
-    assert G.imag == pytest.approx(-2 * np.pi * np.exp(K * zeta) * np.cos(K * Y), rel=1e-12)
+    # G = ln(r/r1) - 2 PV - 2 pi i exp(K zeta) cos(K Y): PV recovered from G against quadrature
+    # (tests/figures_measured.py, which the validation page reports: measured 1e-10 at worst).
+    r = fm.green_principal_value(zeta, Y)
+    assert r["pv_from_green"] == pytest.approx(r["pv"], rel=1e-9, abs=1e-10)
+    assert r["imag_error"] < 1e-12
 
 
 def test_free_surface_condition():
@@ -89,68 +76,16 @@ def test_radiation_condition_outgoing():
     # wave's amplitude or phase would leave an O(1) remainder; check that the
     # remainder times (K r)^2 tends to a constant (measured -0.75 here, with
     # an O((K r)^-2) correction: -0.74777, -0.74944, -0.74986 at K|y| = 50,
-    # 100, 200) on both sides.
-    K, xi, eta = 0.5, 0.0, -1.0
-    z = -0.5
-    y = np.array([100.0, 200.0, 400.0, 800.0, -100.0, -200.0, -400.0, -800.0])
-    G = green(y, z, xi, eta, K)
-    far = -2j * np.pi * np.exp(K * (z + eta)) * np.exp(1j * K * np.abs(y - xi))
-    c = (G - far) * (K * y) ** 2
-    assert np.max(np.abs(c.imag)) < 1e-9  # the wave part is exact, phase included
-    c = c.real.reshape(2, 4)
-    d = np.abs(np.diff(c, axis=1))  # successive changes fall 4x per doubling of r
-    assert np.all(d[:, 1:] / d[:, :-1] == pytest.approx(0.25, abs=0.01))
-    assert np.all(np.abs(c[:, -1] - c[:, -2]) < 2e-4 * np.abs(c[:, -1]))  # measured 1.4e-4
+    # 100, 200) on both sides (tests/figures_measured.py).
+    r = fm.green_radiation()
+    assert r["imag"] < 1e-9  # the wave part is exact, phase included
+    assert r["decay_ratio_error"] < 0.01  # successive changes fall 4x per doubling of r
+    assert r["last_change"] < 2e-4  # measured 1.4e-4
+    assert r["c_far"] == pytest.approx(-0.75, abs=1e-3)
 
 
 def test_panel_integrals_against_quadrature():
-    K = 0.8
-    start = np.array([[1.0, 0.0], [1.0, -0.5], [1.3, -1.0], [0.0, 0.0], [2.0, -0.3]])
-    end = np.array([[1.0, -0.5], [1.3, -1.0], [2.0, -1.1], [0.6, 0.0], [2.5, -0.2]])
-    src = PanelSet(start, end, np.zeros(5, int))
-    # The last field point lies on the free-surface panel 3 (a lid point):
-    # only potentials are asked there, as in the solver.
-    field = np.array([[1.15, -0.70], [0.5, -0.4], [1.6, -0.05], [2.2, -0.6], [1.0, -0.8], [0.3, 0.0]])
-    nrm = np.array([[np.cos(a), np.sin(a)] for a in [1.2, 2.0, -0.7, 2.5, 0.1]])
-    wi = WaveInfluence(field, src, field_normals=nrm, n_double=3)
-    Sw, Dw, Kw = wi.evaluate(K)
-    Sr, Dr, Kr = rankine(field[:5], nrm, src, self_diag=False, double_layer=True)
-    nq = src.normals
-    worst = 0.0
-    for i in range(len(field)):
-        for j in range(len(start)):
-            a, b = start[j], end[j]
-            L = np.hypot(*(b - a))
-
-            def pt(s):
-                return a + (b - a) * s / L
-
-            def parts(fun):
-                pts = None
-                if (a[0] - field[i, 0]) * (b[0] - field[i, 0]) < 0:
-                    pts = [L * (field[i, 0] - a[0]) / (b[0] - a[0])]
-                kw = dict(limit=400, points=pts, epsabs=1e-13, epsrel=1e-12)
-                re = quad(lambda s: fun(s).real, 0, L, **kw)[0]
-                im = quad(lambda s: fun(s).imag, 0, L, **kw)[0]
-                return re + 1j * im
-
-            G = parts(lambda s: green(field[i, 0], field[i, 1], *pt(s), K))
-
-            def dn(s):
-                gy, gz = green_gradient(field[i, 0], field[i, 1], *pt(s), K)
-                return nrm[i, 0] * gy + nrm[i, 1] * gz
-
-            def dq(s):
-                # Reciprocity G(P; q) = G(q; P): the source-normal derivative.
-                q = pt(s)
-                gy, gz = green_gradient(q[0], q[1], field[i, 0], field[i, 1], K)
-                return nq[j, 0] * gy + nq[j, 1] * gz
-
-            rank_S = Sr[i, j] if i < 5 else 0.0  # ln(r / r1) = 0 on z = 0
-            worst = max(worst, abs(Sw[i, j] + rank_S - G))
-            if i < 5:
-                worst = max(worst, abs(Dw[i, j] + Dr[i, j] - parts(dn)))
-            if j < 3:
-                rank_K = Kr[i, j] if i < 5 else 0.0
-                worst = max(worst, abs(Kw[i, j] + rank_K - parts(dq)))
-    assert worst < 1e-9
+    # Panel integrals of G, dG/dn_P and dG/dn_q (wave + Rankine parts) against
+    # adaptive quadrature of the point values, 5 panels x 6 field points, one on
+    # a free-surface panel (tests/figures_measured.py; measured 6e-15).
+    assert fm.green_panel_integrals() < 1e-9

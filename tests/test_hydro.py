@@ -20,6 +20,8 @@ import pytest
 from swath_fe.hydro import Section, solve
 from swath_fe.hydro.shapes import circle, circle_strut, half_circle, rectangle
 
+import figures_measured as fm
+
 RHO, G = 1025.0, 9.81
 REF = Path(__file__).parent / "reference"
 B_TWIN = 10.0
@@ -194,34 +196,16 @@ def _demihull_loads(s):
 
 
 def test_default_panelling_within_one_percent_of_converged():
-    lam = np.array([1.2, 2.5, 4.0, 7.0, 12.0, 18.0])
-    w = omega_of(lam)
-    levels = [None, 200, 400]  # None: the default panelling, 100 per body (nested, square-root shares)
-    res = []
-    for n in levels:
-        s = solve(Section(circle_strut(), mirror=True, n_panels=n), w)
-        res.append({
-            "added_mass": s.added_mass,
-            "damping": s.damping,
-            "excitation": s.excitation,
-            "demihull_loads": _demihull_loads(s),
-        })
+    # Default (100 per body, nested, Richardson) / 200 / 400 panels at lambda/B = 1.2-18: the
+    # observed order of each whole set, then a Richardson limit per entry with its own observed
+    # order (clipped to [1, 3]; 1 is conservative); the default within 1 % of it, each entry scaled
+    # by its maximum (tests/figures_measured.py: orders 1.6-3.5, error 0.026 % at worst).
     assert Section(circle_strut(), mirror=True).panels.n == Section(circle_strut(), mirror=True, n_panels=100,
                                                                     level_multiple=4).panels.n
-    for key in res[0]:
-        f1, f2, f3 = (r[key] for r in res)
-        # Observed order of the whole set, then a Richardson limit per entry
-        # with its own observed order (clipped to [1, 3]; 1 is conservative).
-        p_all = np.log2(np.linalg.norm(f2 - f1) / np.linalg.norm(f3 - f2))
-        assert p_all > 1.5, (key, p_all)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            p = np.clip(np.nan_to_num(np.log2(np.abs(f2 - f1) / np.abs(f3 - f2)), nan=1.0), 1.0, 3.0)
-        f_inf = f3 + (f3 - f2) / (2**p - 1)
-        scale = np.max(np.abs(f_inf), axis=0, keepdims=True)
-        # Entries that vanish by symmetry (e.g. sway-heave) carry only noise.
-        live = scale > 1e-8 * np.max(scale)
-        err = np.where(live, np.abs(f1 - f_inf) / np.where(live, scale, 1.0), 0.0)
-        assert np.max(err) < 0.01, (key, np.max(err))
+    r = fm.observed_order_twin()
+    for key in ("added_mass", "damping", "excitation", "demihull_loads"):
+        assert r[f"order_{key}"] > 1.5, (key, r)
+        assert r[f"error_{key}"] < 0.01, (key, r)
 
 
 # -- irregular frequencies ----------------------------------------------------------------
@@ -230,28 +214,16 @@ def test_default_panelling_within_one_percent_of_converged():
 def test_irregular_frequency_spikes_without_removal_and_not_with_it():
     # A surface-piercing rectangle of beam b and draft d has its first
     # irregular frequency where its interior sloshes with phi = 0 on the walls:
-    # K b / pi = coth(pi d / b).  The spike is narrow: scan densely.
-    b, d = 2.0, 1.0
-    w_irr = np.sqrt(G * np.pi / b / np.tanh(np.pi * d / b))
-    w = w_irr * np.linspace(0.98, 1.02, 201)
-    sec = Section(rectangle(b, d))
-    with_lid = solve(sec, w)
-    without = solve(sec, w, irregular_removal=False)
-    ref = solve(Section(rectangle(b, d), n_panels=200), w)
-    for k in (0, 1):
-        a_ref = ref.added_mass[:, k, k]
-        scale = np.abs(a_ref).max()
-        dev_with = np.max(np.abs(with_lid.added_mass[:, k, k] - a_ref)) / scale
-        dev_without = np.max(np.abs(without.added_mass[:, k, k] - a_ref)) / scale
-        assert dev_with < 0.03
-        if k == 1:
-            # The first interior mode is symmetric about the centreline, so
-            # it spoils the heave (even) problem.
-            assert dev_without > 3 * dev_with and dev_without > 0.05  # the spike
-    # With removal the coefficients are smooth across the irregular frequency.
-    for k in (0, 1):
-        a = with_lid.added_mass[:, k, k]
-        assert np.max(np.abs(np.diff(a, 2))) < 1e-3 * np.abs(a).max()
+    # K b / pi = coth(pi d / b).  The spike is narrow: scan densely
+    # (tests/figures_measured.py: 201 points over +-2 %, against 200 panels).
+    r = fm.irregular_frequency_box()
+    for mode in ("sway", "heave"):
+        assert r[f"{mode}_with"] < 0.03, r
+        # With removal the coefficients are smooth across the irregular frequency.
+        assert r[f"{mode}_smoothness"] < 1e-3, r
+    # The first interior mode is symmetric about the centreline, so it spoils
+    # the heave (even) problem.
+    assert r["heave_without"] > 3 * r["heave_with"] and r["heave_without"] > 0.05, r  # the spike
 
 
 # -- the dissipative gap lid -----------------------------------------------------------------
@@ -282,19 +254,12 @@ def test_gap_lid_tends_to_the_plain_problem_as_its_damping_vanishes():
     # gap free surface is solved as extra unknowns with phi_z = K (1 + i eps) phi.
     # That formulation must reduce to the plain free-surface problem as
     # eps -> 0, linearly in eps (first-order perturbation), away from the
-    # gap resonance.  Measured: relative change of B ~ 3.05 eps (1e-6 .. 1e-2).
-    sec = Section(circle_strut(), mirror=True)
-    w = omega_of([1.2, 2.5, 6.0])
-    s0 = solve(sec, w)
-    assert s0.options["n_gap_panels"] == 0 and s0.options["gap_damping"] == 0.0
-    diffs = []
-    for eps in (1e-6, 1e-4):
-        s = solve(sec, w, gap_damping=eps)
-        assert s.options["n_gap_panels"] > 0
-        diffs.append(max(np.abs(s.added_mass - s0.added_mass).max() / np.abs(s0.added_mass).max(),
-                         np.abs(s.damping - s0.damping).max() / np.abs(s0.damping).max()))
-    assert diffs[0] < 1e-5
-    assert diffs[1] / diffs[0] == pytest.approx(100.0, rel=0.05)  # O(eps): no eps-independent offset
+    # gap resonance.  Measured: relative change of B ~ 3.0 eps (tests/figures_measured.py).
+    r = fm.gap_lid_limit()
+    assert r["plain_gap_panels"] == 0 and r["plain_gap_damping"] == 0.0
+    assert r["lid_gap_panels_1e-06"] > 0 and r["lid_gap_panels_0.0001"] > 0
+    assert r["change_1e-06"] < 1e-5
+    assert r["linearity"] == pytest.approx(100.0, rel=0.05)  # O(eps): no eps-independent offset
 
 
 # -- outputs ---------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ import meshio
 import numpy as np
 import pytest
 
+import figures_measured as fm
 from helpers_geometry import PrismaticTwin, _mirror_ring
 from swath_fe.analysis import AnalysisSettings, analyse
 from swath_fe.geometry import Hull
@@ -107,11 +108,7 @@ def test_mapped_pressure_integrates_to_the_section_forces(analysis, mesh, model)
     # wall, arc, strut wall): sway force 1.67 % at the one wavelength 7.3 m and at
     # most 0.26 % at the other 15, heave 0.20 %, roll 0.85 % (the previous rule,
     # 7, 25, 7: 0.8, -, 0.9 %).
-    cen = mesh.face_centres
-    P = pressure_transfer(analysis, cen, mesh.face_normals, model=model)
-    got = _integrate(mesh, P)
-    ref = _section_forces(analysis, model)
-    err = np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)
+    err = fm.mapped_pressure(analysis, mesh, model)  # the validation page's figure (tests/figures_measured.py)
     assert np.all(err < 0.025), err
 
 
@@ -304,17 +301,15 @@ def test_load_cases_hydro_masses_2d_residual_and_balance(analysis, mesh):
 
 
 def test_load_cases_mesh_masses_balance_and_nodal(analysis):
-    m = structured_mesh(thickness=np.full(structured_mesh().n_faces, 0.012), density=7850.0)
-    wcs = regular_cases(omega=1.3, phases_deg=(0.0, 90.0), amplitude=1.5)  # 1.3 rad/s: off the grid
-    cs, nodal = build_load_cases(analysis, m, wcs, model="strip", masses="mesh", balance=True, nodal=True,
-                                 reference_point=(0.0, 0.0, -2.0))
+    cs, nodal, rf, rm = fm.balanced_mesh_mass_cases(analysis)  # the validation page's figure
+    assert rf < 1e-12 and rm < 1e-12  # measured 5.5e-14
+    m = cs.mesh
     for c in cs:
-        rf, rm = pressure_resultant_residual(c)
-        assert rf < 1e-12 and rm < 1e-12  # measured 5.5e-14
         assert c.definition["balance"]["applied"] and c.definition["frequency_source"] == "re-solved"
         p_n = nodal[c.name]
         assert p_n.shape == (m.n_nodes,)
         assert np.abs(p_n).max() <= np.abs(c.face_pressure).max() * (1 + 1e-12)
+    wcs = regular_cases(omega=1.3, phases_deg=(0.0, 90.0), amplitude=1.5)
     # Without balance the steel shell alone does not balance the water pressure.
     unbal = build_load_cases(analysis, m, wcs, masses="mesh", balance=False)
     assert pressure_resultant_residual(unbal.cases[0])[0] > 0.5

@@ -10,11 +10,12 @@ pole the finder reports.
 
 import numpy as np
 import pytest
-from scipy.optimize import least_squares
 
-from swath_fe.hydro import Section, solve
+from swath_fe.hydro import Section
 from swath_fe.hydro.resonance import Resonance, find_resonances
 from swath_fe.hydro.shapes import circle_strut
+
+import figures_measured as fm
 
 G = 9.81
 B = 10.0
@@ -26,22 +27,10 @@ def omega_of(lam_over_b):
 
 @pytest.fixture(scope="module")
 def twin_resonances():
-    sec = Section(circle_strut(), mirror=True)
-    return sec, find_resonances(sec, omega_of(20.0), omega_of(0.35), n_scan=96)
+    return fm.twin_resonances()
 
 
-def fit_pole(w, f, w0):
-    scale = np.abs(f).max()
-
-    def res(p):
-        R, wp, a, b = p[0] + 1j * p[1], p[2] + 1j * p[3], p[4] + 1j * p[5], p[6] + 1j * p[7]
-        r = (R / (w - wp) + a + b * (w - w0) - f) / scale
-        return np.concatenate([r.real, r.imag])
-
-    k = np.argmax(np.abs(f))
-    half = (w[-1] - w[0]) / 20
-    sol = least_squares(res, [scale * half, 0, w[k], -half, 0, 0, 0, 0], x_scale="jac")
-    return sol.x[2] + 1j * sol.x[3], np.max(np.abs(sol.fun))
+fit_pole = fm.fit_pole
 
 
 # The odd gap mode of the benchmark twin, converged in the panelling.
@@ -55,7 +44,7 @@ def fit_pole(w, f, w0):
 # The default (100 panels) is off by -0.0032 in lambda/B (0.20 %) and +22.5
 # in Q (0.57 %); the test allows twice those discretisation errors.
 # test_gap_resonance_convergence (slow) re-measures the limit from 100/141/200.
-LAM_CONVERGED, Q_CONVERGED = 1.57304, 3957.7
+LAM_CONVERGED, Q_CONVERGED = fm.ODD_LAM_CONVERGED, fm.ODD_Q_CONVERGED
 LAM_TOL, Q_TOL = 2 * 0.0032, 2 * 22.5
 LEVELS = (100, 141, 200)
 
@@ -63,32 +52,25 @@ LEVELS = (100, 141, 200)
 def test_finder_reports_the_gap_resonances(twin_resonances):
     _, res = twin_resonances
     assert all(isinstance(r, Resonance) for r in res)
-    odd = [r for r in res if r.symmetry == "odd" and 1.4 < r.wavelength / B < 1.8]
-    assert len(odd) == 1
-    r = odd[0]
-    assert abs(r.wavelength / B - LAM_CONVERGED) < LAM_TOL, r.wavelength / B
-    assert abs(r.q_factor - Q_CONVERGED) < Q_TOL, r.q_factor
+    r = fm.odd_gap_mode(res)  # the validation page's figures (tests/figures_measured.py)
+    assert r["n_odd"] == 1
+    assert abs(r["lambda_over_b"] - LAM_CONVERGED) < LAM_TOL, r
+    assert abs(r["q"] - Q_CONVERGED) < Q_TOL, r
     # Sharper modes at shorter waves (Q up to 1e7 and more).
     assert max(x.q_factor for x in res) > 1e6
     assert {x.symmetry for x in res} == {"even", "odd"}
 
 
 def test_finder_pole_matches_a_fit_to_the_response(twin_resonances):
-    sec, res = twin_resonances
-    r = next(x for x in res if x.symmetry == "odd" and 1.4 < x.wavelength / B < 1.8)
-    width = r.half_width
-    w = r.omega + np.linspace(-8, 8, 33) * width
     # The finder's pole is the one of the discrete problem on these panels
-    # (one level; the extrapolated default response blends levels near it).
-    s = solve(sec, w, richardson=False)
-    f = s.added_mass[:, 0, 0] * w**2 + 1j * w * s.damping[:, 0, 0]  # sway radiation force
-    wp, resid = fit_pole(w, f, r.omega)
-    assert resid < 1e-4  # a clean simple pole
-    assert abs(wp.real - r.omega) < 0.05 * width
-    assert (-wp.imag) == pytest.approx(width, rel=0.02)
+    # (one level; the extrapolated default response blends levels near it),
+    # fitted on 33 points across +-8 half-widths (tests/figures_measured.py).
+    r = fm.odd_mode_pole_fit(*twin_resonances)
+    assert r["residual"] < 1e-4  # a clean simple pole
+    assert r["centre"] < 0.05
+    assert abs(r["half_width"]) < 0.02
     # The peak is orders of magnitude above the response off resonance.
-    off = solve(sec, [r.omega * 0.97], richardson=False)
-    assert np.abs(f).max() > 30 * abs(off.added_mass[0, 0, 0] * w[0] ** 2 + 1j * w[0] * off.damping[0, 0, 0])
+    assert r["peak_over_off"] > 30
 
 
 def test_damping_lid_lowers_the_quality_factor(twin_resonances):
