@@ -54,7 +54,7 @@ docs: $(DOCS_STAMP)
 validation-figures: $(STAMP)
 	$(PY) benchmarks/validation_figures.py --compare-config out/validation/swath4_compare.toml
 	$(VENV)/bin/swath-fe run out/validation/swath4_compare.toml --compare --out out/validation/swath4_compare
-	$(PY) benchmarks/validation_figures.py --slow out/validation/swath4_compare --write
+	$(PY) benchmarks/validation_figures.py --slow out/validation/swath4_compare --checks --write
 	$(PY) docs/make_figure.py out/validation/swath4_compare
 	@echo "paste into README.md: $(PY) benchmarks/validation_figures.py --readme"
 

@@ -396,8 +396,8 @@ def cut_loads_hand() -> dict:
           "tests/test_cut_loads_closed_form.py"
     ref = "closed-form hand values"
     return {"cuts_hand_force": _fig(r["force_error"], "", 1, ref, src, kind="roundoff"),
-            "cuts_hand_moment_over_bound": _fig(r["moment_over_bound"], "", 2, "<= 1 (the midpoint rule's exact bound)",
-                                                src),
+            "cuts_hand_moment_over_bound": _fig(r["moment_over_bound"], "", 1, "<= 1 (the midpoint rule's exact bound)",
+                                                src, kind="roundoff"),
             "cuts_hand_moment_bound": _fig(r["moment_bound"], "", 1, ref, src)}
 
 
@@ -440,6 +440,10 @@ def ccx_small_decks() -> dict:
             name = "balanced" if bal else "unbalanced"
             out[f"two_bodies_{name}"] = _fig(r["component_error"], "", 1, "each body's net load", src,
                                              kind="roundoff")
+        out["box_unbalanced_reactions"] = _fig(fm.box_unbalanced_reactions(ccx, Path(tmp)), "", 1,
+                                               "minus the applied resultant", src.replace("test_deck_checks",
+                                                                                          "test_calculix"),
+                                               kind="roundoff")
         for t in (0.01, 0.05):
             r = fm.shell_offset_error(ccx, Path(tmp) / f"t{t}", t)
             mm = int(round(t * 1000))
@@ -464,7 +468,7 @@ def prism_strip_runs() -> dict:
             "prism_median_far_max": _fig(100 * r["median_far_max"], "%", 1, ref4, src),
             "prism_worst_near": _fig(100 * r["worst_near"], "%", 2, ref4, src),
             "prism_refinement_worst": _fig(100 * g["worst"], "%", 2, "25 more points across each resonance", src),
-            "prism_refinement_peaks": _fig(g["checked"], "", 3, "25 more points across each resonance", src)}
+            "prism_refinement_peaks": _fig(g["checked"], "", len(str(g["checked"])), "25 more points across each resonance", src)}
 
 
 #: the SWATH 4 responses the validation page lists (response name, label)
@@ -485,7 +489,7 @@ def swath4_strip_accuracy() -> dict:
            "swath4_worst": _fig(100 * r["worst"], "%", 2, ref4, src),
            "swath4_estimate_over_actual_min": _fig(r["estimate_over_actual_min"], "", 2, ref4, src),
            "swath4_estimate_over_actual_max": _fig(r["estimate_over_actual_max"], "", 2, ref4, src),
-           "swath4_frequencies": _fig(r["n_frequencies"], "", 3, ref4, src)}
+           "swath4_frequencies": _fig(r["n_frequencies"], "", len(str(r["n_frequencies"])), ref4, src)}
     other = [k for k in r["worst_by_response"] if not k.startswith(("crossdeck_midpoint/", "motion/"))]
     out["swath4_other_cuts_worst"] = _fig(100 * max(r["worst_by_response"][k] for k in other), "%", 2, ref4, src)
     for name, _ in SWATH4_ROWS:
@@ -502,7 +506,7 @@ def swath4_grid_refinement() -> dict:
     src = "examples/swath4.toml at the defaults; tests/figures_measured.py; tests/test_accuracy.py (slow)"
     ref = "25 more points across each resonance"
     return {"swath4_refinement_worst": _fig(100 * r["worst"], "%", 2, ref, src, response=r["worst_response"]),
-            "swath4_refinement_peaks": _fig(r["checked"], "", 3, ref, src),
+            "swath4_refinement_peaks": _fig(r["checked"], "", len(str(r["checked"])), ref, src),
             "swath4_roll_q": _fig(r["roll_q"], "", 2, ref, src)}
 
 
@@ -524,13 +528,47 @@ def fe_segment_ccx() -> dict:
     return out
 
 
+def xdmf_series() -> dict:
+    """The XDMF phase series read back by vtkXdmfReader (tests/test_xdmf_vtk.py). Needs vtk."""
+    import figures_measured as fm
+
+    with tempfile.TemporaryDirectory() as tmp:
+        r = fm.xdmf_series(Path(tmp))
+    src = "closed box, 6 phases; tests/figures_measured.py; tests/test_xdmf_vtk.py"
+    return {"xdmf_integrals": _fig(max(r["pressure"], r["force"]), "", 1, "sum p A and the pressure resultant",
+                                   src, kind="roundoff")}
+
+
+def bundled_unbalanced() -> dict:
+    """(slow: a minute) The bundled whole-ship deck's unbalanced variant solved by ccx
+    (tests/test_bundled_fe.py)."""
+    import figures_measured as fm
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_config
+
+    ccx = shutil.which("ccx")
+    if ccx is None:
+        raise SystemExit("validation_figures: ccx (CalculiX) is not on PATH; the deck figures need it")
+    cfg = load_config(ROOT / "examples" / "swath4.toml")
+    a = analyse(cfg.hull(), cfg.settings(), cfg.mass(), source=str(cfg.path))
+    with tempfile.TemporaryDirectory() as tmp:
+        r = fm.bundled_unbalanced(a, cfg, ccx, Path(tmp))
+    src = "examples/swath4.toml's FE model, design wave, balance=False; tests/figures_measured.py; tests/test_bundled_fe.py"
+    return {"bundled_unbalanced_reaction": _fig(100 * r["reaction"], "%", 3, "the residual the manifest reports",
+                                                src),
+            "bundled_unbalanced_reported": _fig(100 * r["reported"], "%", 3, "the residual the manifest reports",
+                                                src),
+            "bundled_unbalanced_error": _fig(r["error"], "", 1, "the residual the manifest reports", src,
+                                             kind="roundoff")}
+
+
 CHEAP = (green_free_surface, ursell_circle, benchmark_twin, mirrored_twin, table4, twin_2d_cuts,
          long_waves_and_prismatic_strip, panel_mesh_swath4, green_integrals, gap_lid, twin_convergence,
-         twin_against_converged, strip_panelling, cut_loads_hand, prismatic_pipeline, ccx_small_decks)
+         twin_against_converged, strip_panelling, cut_loads_hand, prismatic_pipeline, ccx_small_decks, xdmf_series)
 #: the figures of tests that take minutes: ``--checks`` recomputes them; otherwise each keeps its
 #: stored value and the date it was measured
 SLOW_CHECKS = (irregular_frequency, odd_gap_resonance, twin_resonance_locations, prism_strip_runs,
-               swath4_strip_accuracy, swath4_grid_refinement, fe_segment_ccx)
+               swath4_strip_accuracy, swath4_grid_refinement, fe_segment_ccx, bundled_unbalanced)
 
 
 # -- slow figures: from a `swath-fe run examples/swath4.toml --compare` directory -------------------
@@ -622,7 +660,7 @@ def _md(text: str) -> str:
 
 def page_tables(figures: dict) -> dict[str, str]:
     """The manual's generated validation tables (MyST Markdown), by name: ``checks``,
-    ``strip3d`` and ``ccx``. A figure missing from ``figures`` leaves its row out."""
+    ``strip3d``, ``ccx`` and ``tests``. A figure missing from ``figures`` leaves its row out."""
     checks = ["| check | reference | measured |", "| --- | --- | --- |"]
     for key, label in LABELS.items():
         if key in figures:
@@ -656,8 +694,138 @@ def page_tables(figures: dict) -> dict[str, str]:
     measured = {k: v.get("measured", "") for k, v in figures.items()}
     return {"checks": "\n".join(checks) + "\n",
             "strip3d": "\n".join(strip3d) + f"\n\nMeasured {measured.get('strip3d_crossdeck_midpoint_M_ratio', '')}.\n",
-            "ccx": "\n".join(ccx) + f"\n\nMeasured {measured.get('ccx_step01_reaction', '')}.\n"}
+            "ccx": "\n".join(ccx) + f"\n\nMeasured {measured.get('ccx_step01_reaction', '')}.\n",
+            "tests": tests_table(figures)}
 
+
+
+#: "Figures measured by the tests": (check, reference, measured (``{key}`` is a stored figure,
+#: printed at its precision), what the test enforces, the test)
+TEST_ROWS = (
+    ("Green function: closed form (principal-value integral), 5 points", "adaptive quadrature",
+     "{green_principal_value} (relative)", "1e-9", "test_green.py"),
+    ("Green function: panel integrals of G, dG/dn_P, dG/dn_q (5 panels, 6 points)", "adaptive quadrature",
+     "{green_panel_integrals}", "1e-9", "test_green.py"),
+    ("Green function: radiation condition, remainder times (K r)^2 at K r = 50-400", "outgoing wave",
+     "wave part exact to {green_radiation_wave}; changes fall 4x per doubling of r within {green_radiation_decay}",
+     "1e-9; 0.01", "test_green.py"),
+    ("gap lid: eps -> 0 gives the plain problem (benchmark twin)", "no lid",
+     "change {gap_lid_change} at eps = 1e-6; x {gap_lid_linearity} from eps = 1e-6 to 1e-4 (linear: 100)",
+     "1e-5, and 100 within 5 %", "test_hydro.py"),
+    ("irregular frequency of a box (K b / pi = coth(pi d / b), +-2 %, 201 points)", "200-panel solution",
+     "with removal {irregular_with_removal} (second difference {irregular_smoothness}); without: "
+     "{irregular_without_removal} (the spike, heave)", "3 %; spike > 5 % and 3x", "test_hydro.py"),
+    ("default panelling of the benchmark twin (nested, Richardson), default / 200 / 400 panels",
+     "their Richardson limit", "observed order {twin_order_min}-{twin_order_max}; default within "
+     "{twin_default_vs_limit}", "order > 1.5; 1 %", "test_hydro.py"),
+    ("default panelling of the benchmark twin: A, B, F, demihull loads at lambda/B = 0.35-20 outside 3 % "
+     "bands of the gap resonances, error with a floor of 10 % of the maximum",
+     "400/800-panel Richardson limit (`tests/reference/twin_converged.py`)",
+     "worst / median: A {twin_worst_added_mass} / {twin_median_added_mass}, B {twin_worst_damping} / "
+     "{twin_median_damping}, F {twin_worst_excitation} / {twin_median_excitation}, demihull loads "
+     "{twin_worst_demihull_loads} / {twin_median_demihull_loads}; the 100-panel level alone: "
+     "{twin_fine_worst_added_mass}, {twin_fine_worst_damping}, {twin_fine_worst_excitation}, "
+     "{twin_fine_worst_demihull_loads} worst",
+     "2 % worst; worst below 0.4 x and median below 0.25 x the single level's", "test_accuracy.py"),
+    ("honesty of the twin's three-level error estimate: actual / (2 x estimate + 0.5 % of the maximum)",
+     "same", "A {twin_honesty_added_mass}, B {twin_honesty_damping}, F {twin_honesty_excitation}, demihull "
+     "loads {twin_honesty_demihull_loads}; not vacuous: estimate / (20 x actual + 0.5 %) {twin_vacuity_added_mass}, "
+     "{twin_vacuity_damping}, {twin_vacuity_excitation}, {twin_vacuity_demihull_loads}; the two-level estimate "
+     "would reach {twin_two_level_estimate}", "1; 1 (three-level < 0.2, two-level > 1)", "test_accuracy.py"),
+    ("gap-resonance locations of the twin, default finder (extrapolated from 50/100 panels)", "same",
+     "frequency within {twin_resonance_extrapolated}; one level {twin_resonance_one_level_min}-"
+     "{twin_resonance_one_level_max}; actual error {twin_resonance_error_over_estimate} x the finder's estimate",
+     "0.05 %; 2 x", "test_accuracy.py"),
+    ("odd gap mode of the twin, default panelling, one level", "converged lambda/B = 1.57304, Q = 3957.7 "
+     "(141/200/283 panels)", "lambda/B {odd_mode_lambda} ({odd_mode_lambda_error}), Q {odd_mode_q} "
+     "({odd_mode_q_error})", "0.0064 in lambda/B, 45 in Q", "test_resonance.py"),
+    ("the same pole against a least-squares pole fit to the solver's response (33 points, +-8 half-widths)",
+     "fit", "fit residual {odd_mode_fit_residual}; half-width within {odd_mode_fit_half_width}",
+     "1e-4; 2 %", "test_resonance.py"),
+    ("default strip panelling (60, the strip panel rule), one level, SWATH 4's largest section: demihull "
+     "force of each potential", "Richardson limit from 120/240 panels (same rule)",
+     "radiation {strip_panel_radiation}, diffraction {strip_panel_diffraction}, Froude-Krylov "
+     "{strip_panel_froude_krylov}", "7.2 %, and 0.5 % for Froude-Krylov", "test_panel_accuracy.py"),
+    ("strip run, prismatic twin, default panelling, all cuts, components and motions, above 1.7 overall "
+     "beams outside 3 % of the gap resonances", "the same run with 4x panels",
+     "honesty {prism_honesty}; worst {prism_worst_far} (medians {prism_median_far_min}-"
+     "{prism_median_far_max}) away from the motion resonances, {prism_worst_near} inside their 3 % bands",
+     "honesty 1; 2 % away from the motion resonances", "test_accuracy.py"),
+    ("grid refinement at every resonance (gap and motion), prismatic twin", "25 more points across each",
+     "peak heights change {prism_refinement_worst} at worst ({prism_refinement_peaks} peaks)", "1 %",
+     "test_accuracy.py"),
+    ("SWATH 4 at the defaults (slow): every peak within 3 half-widths of a gap or motion resonance, "
+     "damped roll resonance (Q = {swath4_roll_q}) included", "25 more points across each resonance",
+     "worst {swath4_refinement_worst}, {swath4_refinement_peaks} peaks", "1 %", "test_accuracy.py (slow)"),
+    ("SWATH 4 strip run at the defaults (slow), all cuts, components and the five motions, "
+     "{swath4_frequencies} judged frequencies, motion resonances included",
+     "the same run with 4x panels (`tests/reference/swath4_4x.py`)",
+     "honesty {swath4_honesty} at worst; the estimate a median {swath4_estimate_over_actual_min}-"
+     "{swath4_estimate_over_actual_max} x the actual error; worst error (floor 10 %): midpoint V2 "
+     "{swath4_worst_midpoint_V2}, M {swath4_worst_midpoint_M}, V3 {swath4_worst_midpoint_V3}; junction and "
+     "strut-waterline cuts {swath4_other_cuts_worst}; sway {swath4_worst_motion_sway}, heave "
+     "{swath4_worst_motion_heave}, roll {swath4_worst_motion_roll}, pitch {swath4_worst_motion_pitch}, yaw "
+     "{swath4_worst_motion_yaw}", "honesty 1; 2 %", "test_accuracy.py (slow)"),
+    ("free-body cuts of every standard, deck and strut cut: V2, V3, M about the documented points",
+     "closed-form hand values (prescribed pressure, mass, motions)",
+     "force {cuts_hand_force}; moment {cuts_hand_moment_over_bound} x the midpoint rule's exact bound "
+     "({cuts_hand_moment_bound} of the loads)", "the bound; 1e-11 for forces", "test_cut_loads_closed_form.py"),
+    ("midpoint symmetry: heave out of V3 (2D model)", "exact", "{midpoint_symmetry_v3}", "1e-14",
+     "test_motions_loads.py"),
+    ("strip model of a mesh hull (prismatic twin) against its 2D model times length", "exact",
+     "RAOs {mesh_strip_raos}, loads {mesh_strip_loads}", "1e-12", "test_analysis.py"),
+    ("free-body cuts from P and from Q, strip model of the mesh hull", "equations of motion",
+     "{mesh_cuts_p_against_q}", "1e-11", "test_analysis.py"),
+    ("mapped hull pressure integrated over a prismatic twin FE mesh (2D and strip)",
+     "section forces times length", "sway {mapped_pressure_sway}, heave {mapped_pressure_heave}, roll "
+     "{mapped_pressure_roll}", "2.5 %", "test_loadcases.py"),
+    ("balanced load cases with the shell's own masses: pressure plus inertia", "equilibrium",
+     "{balanced_cases_residual}", "1e-12", "test_loadcases.py"),
+    ("CalculiX, SWATH 4 segment (`examples/fe_segment.py`): support reactions", "pressure resultant",
+     "{segment_reactions}", "0.8 %", "test_fe_end_to_end.py"),
+    ("CalculiX midspan section V2, V3, M of the segment", "computed loads (2D model)",
+     "{segment_section_V2}, {segment_section_V3}, {segment_section_M}", "2 %", "test_fe_end_to_end.py"),
+    ("the bundled whole-ship deck, an unbalanced variant (design wave, balance=False)",
+     "the residual the manifest reports", "ccx reactions {bundled_unbalanced_reaction} of the pressure resultant "
+     "against {bundled_unbalanced_reported} reported; difference {bundled_unbalanced_error}", "1 %",
+     "test_bundled_fe.py"),
+    ("exporters: *DLOAD sign and OP=NEW, an unbalanced closed box (4 cases)", "minus the applied resultant",
+     "{box_unbalanced_reactions}", "1e-6", "test_calculix.py"),
+    ("two unconnected bodies, each on its own 3-2-1 supports (balanced / unbalanced cases)",
+     "each body's net load", "{two_bodies_balanced} / {two_bodies_unbalanced} of the pressure resultant",
+     "1e-5", "test_deck_checks.py"),
+    ("shell pressure offset, curved shell R = 2 m, t = 10 and 50 mm", "exact resultant",
+     "{shell_offset_10mm}, {shell_offset_50mm} with OFFSET=-0.5; without: {shell_no_offset_10mm}, "
+     "{shell_no_offset_50mm} (t/(2R): 0.25, 1.25 %)", "1e-5; without: t/(2R) within 10 %", "test_deck_checks.py"),
+    ("XDMF series read by vtkXdmfReader, whole dataset integrated per step", "sum p A and the pressure resultant",
+     "{xdmf_integrals}", "1e-12", "test_xdmf_vtk.py"),
+)
+
+
+def _fill(template: str, figures: dict) -> str | None:
+    """``template`` with every ``{key}`` replaced by the stored figure; None if one is missing."""
+    import re
+
+    keys = re.findall(r"\{(\w+)\}", template)
+    if any(k not in figures for k in keys):
+        return None
+    return re.sub(r"\{(\w+)\}", lambda m: fmt(figures[m.group(1)]), template)
+
+
+def tests_table(figures: dict) -> str:
+    """The manual's table of the figures the tests enforce (MyST Markdown), from ``figures``;
+    a row with a figure not stored says so."""
+    import re
+
+    lines = ["| check | reference | measured | test enforces | test, measured |", "| --- | --- | --- | --- | --- |"]
+    for check, ref, measured, enforces, test in TEST_ROWS:
+        keys = re.findall(r"\{(\w+)\}", check + measured)
+        got = _fill(measured, figures)
+        dates = sorted({figures[k].get("measured", "") for k in keys if k in figures} - {""})
+        label = _fill(check, figures) or re.sub(r"\{\w+\}", "?", check)
+        lines.append(f"| {_md(label)} | {_md(ref)} | {_md(got) if got else 'not stored yet'} | {_md(enforces)} "
+                     f"| `tests/{test.split()[0]}`{' (slow)' if 'slow' in test else ''}, {', '.join(dates)} |")
+    return "\n".join(lines) + "\n"
 
 
 def fmt(fig: dict) -> str:

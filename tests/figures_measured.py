@@ -809,3 +809,81 @@ def fe_segment(ccx: str, work: Path) -> dict:
 
     analysis = fs.run_analysis(ROOT / "examples" / "swath4.toml", n_frequencies=60)
     return fs.end_to_end(analysis, Path(work), length=6.0, ccx=ccx)
+
+
+def box_unbalanced_reactions(ccx: str, work: Path) -> float:
+    """tests/test_calculix.py's unbalanced closed box (wave-like pressure at two phases, nodal forces,
+    a top-pressure case, a small case after a large one): the worst |ccx reaction + applied
+    resultant| / |applied resultant| over the steps (the *DLOAD sign and OP=NEW; ccx prints 7
+    digits)."""
+    from test_calculix import run_ccx
+    from test_exporters import TOP, box_mesh, make_case_set
+
+    from swath_fe.loadcases import LoadCase, LoadCaseSet
+
+    mesh, label = box_mesh(divisions=(8, 4, 4), thickness=0.01)
+    base = make_case_set(mesh, label, phases=(0.0, 120.0), seed=3)
+    top = (label == TOP).all(axis=1)
+    small = LoadCase(name="top_small", definition={"type": "static", "pressure_Pa": 10.0},
+                     face_pressure=np.where(top, 10.0, 0.0))
+    cs = LoadCaseSet(mesh=mesh, cases=[*base.cases, small], reference_point=base.reference_point)
+    reactions, _ = run_ccx(ccx, cs, Path(work), quad_element="S4")
+    return max(float(np.linalg.norm(reactions[k] + c.equilibrium.residual_force)
+                     / np.linalg.norm(c.equilibrium.residual_force)) for k, c in enumerate(cs.cases, start=1))
+
+
+def xdmf_series(work: Path) -> dict:
+    """tests/test_xdmf_vtk.py's phase series read back by VTK's vtkXdmfReader, the whole dataset
+    integrated at every step: worst |int p dA - sum p A| and |-int p n dA - pressure resultant|
+    relative to sum |p| A, the area's relative error, and the cell count over the mesh's."""
+    import vtk
+    from test_exporters import box_mesh, make_case_set
+    from test_xdmf_vtk import _integrate, _n_cells
+
+    import swath_fe.exporters as ex
+
+    mesh, label = box_mesh(divisions=(6, 4, 4), thickness=0.008, n_tri_faces=2)
+    case_set = make_case_set(mesh, label, phases=(0.0, 60.0, 120.0, 180.0, 240.0, 300.0))
+    ex.get_exporter("meshio")().export(case_set, Path(work), basename="b")
+    series = case_set.phase_series()["wave"]
+    reader = vtk.vtkXdmfReader()
+    reader.SetFileName(str(Path(work) / "b_wave.xdmf"))
+    reader.UpdateInformation()
+    times = list(reader.GetOutputInformation(0).Get(vtk.vtkStreamingDemandDrivenPipeline.TIME_STEPS()))
+    area = mesh.face_areas
+    out = {"pressure": 0.0, "force": 0.0, "area": 0.0, "cells": 0.0, "steps": len(times),
+           "times_match": float(times == [c.definition["phase_deg"] for c in series])}
+    for t, case in zip(times, series):
+        reader.UpdateTimeStep(t)
+        data = reader.GetOutputDataObject(0)
+        p_int, pn_int, a_int = _integrate(data)
+        scale = float(np.abs(case.face_pressure) @ area)
+        out["pressure"] = max(out["pressure"], abs(p_int - float(case.face_pressure @ area)) / scale)
+        out["force"] = max(out["force"], float(np.abs(-pn_int - case.equilibrium.pressure_force).max()) / scale)
+        out["area"] = max(out["area"], abs(a_int / area.sum() - 1))
+        out["cells"] = max(out["cells"], _n_cells(data) / mesh.n_faces)
+    return out
+
+
+def bundled_unbalanced(analysis, cfg, ccx: str, work: Path) -> dict:
+    """tests/test_bundled_fe.py's unbalanced variant of the bundled whole-ship deck (the design wave
+    of the midpoint M at 1e8 N m, balance=False) solved by ccx: ``reaction`` |R| / |P| against the
+    ``reported`` pre-balance residual of the manifest, and ``error`` |R + reported residual| / |P|."""
+    import swath_fe.exporters as ex
+    from deck_check import deck_loads, run_ccx
+    from swath_fe.loadcases import build_load_cases, design_wave, read_target_mesh
+    from swath_fe_plugins.calculix import read_ccx_reactions
+
+    mesh = read_target_mesh(Path(cfg.path).parent / cfg.data["load_cases"]["target_mesh"])
+    dw = design_wave(analysis, cut="crossdeck_midpoint", component="M", level=1.0e8)
+    cs = build_load_cases(analysis, mesh, [dw], balance=False)
+    ex.export(cs, Path(work), formats=["calculix"], basename="unbal")
+    reactions = read_ccx_reactions(run_ccx(ccx, Path(work), "unbal"))
+    steps, _ = deck_loads(Path(work) / "unbal.inp")
+    case, st = cs.cases[0], steps[0]
+    P = float(np.linalg.norm(st.pressure_force))
+    res = np.asarray(case.equilibrium.to_dict()["residual_force"])
+    return {"reaction": float(np.linalg.norm(reactions[1])) / P,
+            "reported": case.definition["balance"]["pre_balance"]["force_relative"],
+            "error": float(np.linalg.norm(reactions[1] + res)) / P, "cards": float(np.abs(st.force - res).max()) / P,
+            "case": case.name, "pressure_resultant": P}

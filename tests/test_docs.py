@@ -110,11 +110,21 @@ def test_every_cheap_figure_is_recomputed(vf, stored):
 
 #: the cheap figure functions of benchmarks/validation_figures.py, one test each
 CHEAP_FIGURES = ("green_free_surface", "ursell_circle", "benchmark_twin", "mirrored_twin", "table4", "twin_2d_cuts",
-                 "long_waves_and_prismatic_strip", "panel_mesh_swath4")
+                 "long_waves_and_prismatic_strip", "panel_mesh_swath4", "green_integrals", "gap_lid",
+                 "twin_convergence", "twin_against_converged", "strip_panelling", "cut_loads_hand",
+                 "prismatic_pipeline", "ccx_small_decks", "xdmf_series")
+#: the figures that need an external tool: skipped without it (CI has both)
+NEEDS = {"ccx_small_decks": "ccx", "xdmf_series": "vtk"}
 
 
 @pytest.mark.parametrize("name", CHEAP_FIGURES)
 def test_stored_figures_are_current(vf, stored, name):
+    from conftest import ccx_or_skip, module_or_skip
+
+    if NEEDS.get(name) == "ccx":
+        ccx_or_skip()
+    elif NEEDS.get(name) == "vtk":
+        module_or_skip("vtk", package="vtk")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         new = getattr(vf, name)()
@@ -142,6 +152,21 @@ def test_stored_slow_figures_are_current(vf, stored, tmp_path):
     stale = {k: (vf.fmt(stored[k]) if k in stored else None, vf.fmt(v)) for k, v in new.items()
              if k not in stored or not vf.agrees(stored[k], v)}
     assert not stale, f"stored -> recomputed {stale}: run `make validation-figures`"
+
+
+def test_every_test_figure_row_is_stored_and_dated(vf, stored):
+    """Each row of "Figures measured by the tests" is rendered from stored figures (none is
+    hand-typed), and each figure says when it was measured; the slow tests' figures are stored
+    too (``validation_figures.py --checks`` recomputes them)."""
+    table = vf.tests_table(stored)
+    assert "not stored yet" not in table, [r[0] for r in vf.TEST_ROWS if vf._fill(r[2], stored) is None]
+    assert len(table.strip().splitlines()) == 2 + len(vf.TEST_ROWS)
+    keys = set(re.findall(r"\{(\w+)\}", "".join(r[0] + r[2] for r in vf.TEST_ROWS)))
+    assert all(stored[k].get("measured") for k in keys)
+    assert not {f.__name__ for f in vf.SLOW_CHECKS} & set(CHEAP_FIGURES)
+    # the slow tests' figures are stored as not cheap: test_stored_figures_are_current skips them
+    slow = {k for k, v in stored.items() if v.get("cheap") is False and not k.startswith(("ccx_step", "strip3d_"))}
+    assert {"swath4_worst", "segment_reactions", "odd_mode_q", "irregular_without_removal"} <= slow
 
 
 def test_figure_agreement_is_at_the_printed_precision(vf):
