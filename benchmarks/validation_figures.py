@@ -655,7 +655,12 @@ PEAK_UNITS = {"M": "N m/m", "V2": "N/m", "V3": "N/m", "sway": "m/m", "heave": "m
 
 
 def _md(text: str) -> str:
-    return str(text).replace("|", "\\|").replace("*", "\\*").replace("_", "\\_").replace("$", "\\$")
+    """``text`` as Markdown table-cell text: pipes escaped everywhere, emphasis and math marks
+    outside `code spans` (whose text is literal)."""
+    parts = str(text).split("`")
+    for i in range(0, len(parts), 2):
+        parts[i] = parts[i].replace("*", "\\*").replace("_", "\\_").replace("$", "\\$")
+    return "`".join(parts).replace("|", "\\|")
 
 
 def page_tables(figures: dict) -> dict[str, str]:
@@ -847,6 +852,8 @@ README_ROWS = (
     ("benchmark twin: damping against radiated energy flux / Haskind", "exact relations",
      ("twin_energy_flux", "twin_haskind")),
     ("Table-4 hulls: dimensions, displacement, areas", "the report's Table 4", ("table4_hulls",)),
+    ("SWATH 4 strip run at the defaults, every cut load and motion: worst discretisation error",
+     "the same run with 4x panels", ("swath4_worst",)),
     ("SWATH 4 midpoint M peak, strip / 3D", "Capytaine 3D", ("strip3d_crossdeck_midpoint_M_ratio",)),
     ("SWATH 4 junction V3 peak, strip / 3D", "Capytaine 3D", ("strip3d_crossdeck_strut_junction_V3_ratio",)),
     ("bundled FE model: ccx support reactions / pressure resultant, design case", "balanced: 0",
