@@ -91,6 +91,14 @@ def test_extrapolated_resonance_locations(ref):
 
 # -- the three-level estimate -------------------------------------------------------
 
+from swath_fe.hydro.richardson import EXTRAPOLANT_ORDER, combine, three_level_error  # noqa: E402
+
+
+def _levels(q_star, a, b, p_next):
+    """q(h) = q* + a h^2 + b h^p at h = 1, 2, 4 (fine, mid, coarsest)."""
+    return [q_star + a * h**2 + b * h**p_next for h in (1.0, 2.0, 4.0)]
+
+
 def test_three_level_estimate_is_exact_for_the_next_order_term():
     # With q(h) = q* + a h^2 + b h^3 the extrapolant x(h) = q(h) + (q(h) -
     # q(2h)) / 3 = q* - (4/3) b h^3 exactly, so |x_f - x_c| / (2^3 - 1) is

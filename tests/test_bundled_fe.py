@@ -164,24 +164,21 @@ def test_bundled_deck_reactions_every_step(bundled, ccx, tmp_path):
 
 
 def test_unbalanced_variant_reactions_equal_the_reported_residual(bundled, ccx, tmp_path):
-    import swath_fe.exporters as ex
-    from swath_fe.loadcases import build_load_cases, design_wave, read_target_mesh
+    # the design wave of the midpoint M at 1e8 N m, balance=False, solved by ccx
+    # (tests/figures_measured.py, whose figures the validation page reports)
+    import figures_measured as fm
 
-    a, cfg = bundled["analysis"], bundled["cfg"]
-    mesh = read_target_mesh(CONFIG.parent / cfg.data["load_cases"]["target_mesh"])
-    dw = design_wave(a, cut="crossdeck_midpoint", component="M", level=1.0e8)
-    cs = build_load_cases(a, mesh, [dw], balance=False)
-    report = ex.export(cs, tmp_path, formats=["calculix"], basename="unbal")
-    manifest = json.loads(report.manifest.read_text())
-    reported = {c.name: c.equilibrium.to_dict() for c in cs.cases}
-    pre = cs.cases[0].definition["balance"]["pre_balance"]
-    assert pre["force_relative"] > 0.005  # a really unbalanced case (measured 2.0 %): the test can fail
-    rows = _check_steps(ccx, tmp_path / "unbal.inp", cs.case_names, reported, balanced=False)
-    case, P, r_rel, err = rows[0]
-    assert r_rel == pytest.approx(pre["force_relative"], abs=LEVEL)
-    assert manifest["cases"][0]["name"] == case
+    r = fm.bundled_unbalanced(bundled["analysis"], bundled["cfg"], ccx, tmp_path)
+    assert r["reported"] > 0.005  # a really unbalanced case (measured 2.0 %): the test can fail
+    # the deck states the reported loads (independent integration of its cards) ...
+    assert r["cards"] < 1e-7, r
+    # ... and ccx carries exactly minus their net force on its supports
+    assert r["error"] < LEVEL, r
+    assert r["reaction"] == pytest.approx(r["reported"], abs=LEVEL)
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    assert manifest["cases"][0]["name"] == r["case"]
     print("unbalanced ccx step %-24s |P| %.4g N  |R|/|P| %.4f (reported residual %.4f)  error %.2e"
-          % (case, P, r_rel, pre["force_relative"], err))
+          % (r["case"], r["pressure_resultant"], r["reaction"], r["reported"], r["error"]))
 
 
 def test_bundled_nastran_loads_sum_to_the_manifest(bundled):

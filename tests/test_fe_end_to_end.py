@@ -33,13 +33,13 @@ sys.path.insert(0, str(ROOT / "examples"))
 import fe_segment as fs  # noqa: E402
 from swath_fe_plugins.calculix import read_ccx_sections, section_cut_surfaces  # noqa: E402
 
-#: Section loads against the 2D model: measured 0.65 % (V2), 0.95 % (V3),
-#: 0.30 % (M) with this segment of the trimmed SWATH 4 and Richardson-
-#: extrapolated section solutions (0.16, 0.07, 0.18 % with one panel level);
-#: enforced at about 2-3x (the brief accepts 5 %).
+#: Section loads against the 2D model: measured 0.001 % (V2), 0.031 % (V3),
+#: 0.021 % (M) on 2026-12-24 (docs/validation: figures.json segment_section_*,
+#: benchmarks/validation_figures.py --checks; 0.65, 0.95, 0.30 % before); the
+#: brief accepts 5 %.
 SECTION_RTOL = 0.02
-#: Reactions relative to the pressure resultant: measured 0.30 %; enforced at
-#: about 3x (the brief accepts 1 %).
+#: Reactions relative to the pressure resultant: measured 0.075 % on 2026-12-24
+#: (0.30 % before; figures.json segment_reactions); the brief accepts 1 %.
 REACTION_RTOL = 0.008
 
 
