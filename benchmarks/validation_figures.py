@@ -184,9 +184,12 @@ def twin_2d_cuts() -> dict:
     per = loads.integrated[loads.index("crossdeck_midpoint")]  # (n_omega, 5, 3)
     V2, M = COMPONENTS.index("V2"), COMPONENTS.index("M")
     sym = max(float(np.max(np.abs(per[:, SOURCES.index(k), [V2, M]]))) for k in ("sway", "roll")) / np.abs(per).max()
+    V3 = COMPONENTS.index("V3")
+    sym3 = float(np.max(np.abs(per[:, SOURCES.index("heave"), V3]))) / np.abs(per).max()
     src = "benchmark twin, 2D model, standard, deck and strut cuts; tests/test_motions_loads.py"
     return {"cuts_p_against_q": _fig(pq, "", 1, "equations of motion", src, kind="roundoff"),
-            "midpoint_symmetry": _fig(sym, "", 1, "exact", src, kind="roundoff")}
+            "midpoint_symmetry": _fig(sym, "", 1, "exact", src, kind="roundoff"),
+            "midpoint_symmetry_v3": _fig(sym3, "", 1, "exact", src, kind="roundoff")}
 
 
 def _twin_ship(n=1, L=1.0, n_panels=60):
@@ -256,8 +259,316 @@ def panel_mesh_swath4() -> dict:
     }
 
 
+# -- the figures the tests enforce: measured by tests/figures_measured.py, the functions the tests
+#    assert on (so the page states what the test measures) ---------------------------------------
+
+
+def green_integrals() -> dict:
+    """The Green function's closed form and panel integrals against quadrature, and its far field
+    against the outgoing wave (tests/test_green.py)."""
+    import figures_measured as fm
+
+    pv = max(abs(r["pv_from_green"] - r["pv"]) / max(abs(r["pv"]), 1e-10)
+             for r in (fm.green_principal_value(z, y) for z, y in fm.GREEN_PV_CASES))
+    rad = fm.green_radiation()
+    src = "tests/figures_measured.py; tests/test_green.py"
+    return {
+        "green_principal_value": _fig(pv, "", 1, "adaptive quadrature of the principal-value integral", src,
+                                      kind="roundoff"),
+        "green_panel_integrals": _fig(fm.green_panel_integrals(), "", 1,
+                                      "adaptive quadrature of the point values", src, kind="roundoff"),
+        "green_radiation_wave": _fig(rad["imag"], "", 1, "outgoing wave (exact amplitude and phase)", src,
+                                     kind="roundoff"),
+        "green_radiation_decay": _fig(rad["decay_ratio_error"], "", 1,
+                                      "local part decaying as (K r)^-2: changes fall 4x per doubling of r", src),
+    }
+
+
+def gap_lid() -> dict:
+    """The dissipative gap lid as its damping vanishes (tests/test_hydro.py)."""
+    import figures_measured as fm
+
+    r = fm.gap_lid_limit()
+    src = "benchmark twin, lambda/B = 1.2, 2.5, 6; tests/figures_measured.py; tests/test_hydro.py"
+    return {"gap_lid_change": _fig(r["change_1e-06"], "", 2, "no lid (the plain problem)", src),
+            "gap_lid_linearity": _fig(r["linearity"], "", 3, "100 (linear in eps)", src)}
+
+
+def irregular_frequency() -> dict:
+    """(slow: minutes) A box across its first irregular frequency, with and without the removal (tests/test_hydro.py)."""
+    import figures_measured as fm
+
+    r = fm.irregular_frequency_box()
+    src = "rectangle b = 2 m, d = 1 m, K b / pi = coth(pi d / b) +-2 %; tests/figures_measured.py; tests/test_hydro.py"
+    return {"irregular_with_removal": _fig(100 * max(r["sway_with"], r["heave_with"]), "%", 2,
+                                           "200-panel solution", src),
+            "irregular_without_removal": _fig(100 * r["heave_without"], "%", 2, "200-panel solution", src),
+            "irregular_smoothness": _fig(max(r["sway_smoothness"], r["heave_smoothness"]), "", 1,
+                                         "smooth (second difference)", src)}
+
+
+def twin_convergence() -> dict:
+    """The benchmark twin's observed order, default / 200 / 400 panels (tests/test_hydro.py)."""
+    import figures_measured as fm
+
+    r = fm.observed_order_twin()
+    orders = [v for k, v in r.items() if k.startswith("order_")]
+    src = "benchmark twin, lambda/B = 1.2-18; tests/figures_measured.py; tests/test_hydro.py"
+    return {"twin_order_min": _fig(min(orders), "", 3, "2 (the formulation's order)", src),
+            "twin_order_max": _fig(max(orders), "", 3, "2 (the formulation's order)", src),
+            "twin_default_vs_limit": _fig(100 * max(v for k, v in r.items() if k.startswith("error_")), "%", 2,
+                                          "Richardson limit of default/200/400 panels", src)}
+
+
+_Q_NAMES = {"added_mass": "A", "damping": "B", "excitation": "F", "demihull_loads": "demihull loads"}
+
+
+def twin_against_converged() -> dict:
+    """The benchmark twin's default solution and its error estimate against the 400/800-panel
+    reference, and the gap-resonance locations (tests/test_accuracy.py)."""
+    import figures_measured as fm
+
+    ref = fm.twin_reference()
+    r = fm.twin_accuracy(ref)
+    src = "tests/reference/twin_converged.py (400/800 panels per body); tests/figures_measured.py; tests/test_accuracy.py"
+    out = {}
+    for q in fm.TWIN_QUANTITIES:
+        for f in ("worst", "median", "fine_worst"):
+            out[f"twin_{f}_{q}"] = _fig(100 * r[f"{f}_{q}"], "%", 2, "400/800-panel Richardson limit", src)
+        out[f"twin_honesty_{q}"] = _fig(r[f"honesty_{q}"], "", 2, "<= 1", src)
+        out[f"twin_vacuity_{q}"] = _fig(r[f"vacuity_{q}"], "", 2, "<= 1", src)
+    out["twin_two_level_estimate"] = _fig(max(r[f"two_level_{q}"] for q in fm.TWIN_QUANTITIES[:3]), "", 2,
+                                          "<= 1 would be sharp", src)
+    return out
+
+
+def twin_resonance_locations() -> dict:
+    """(slow: minutes) The finder's gap-resonance locations of the benchmark twin against the
+    reference's (tests/test_accuracy.py)."""
+    import figures_measured as fm
+
+    loc = fm.twin_resonance_locations()
+    src = "tests/reference/twin_converged.py; tests/figures_measured.py; tests/test_accuracy.py"
+    ref = "the reference's resonances (400/800 panels)"
+    return {"twin_resonance_extrapolated": _fig(100 * loc["extrapolated_worst"], "%", 2, ref, src),
+            "twin_resonance_one_level_min": _fig(100 * loc["one_level_min"], "%", 2, ref, src),
+            "twin_resonance_one_level_max": _fig(100 * loc["one_level_worst"], "%", 2, ref, src),
+            "twin_resonance_error_over_estimate": _fig(loc["error_over_estimate"], "", 2, "<= 2", src)}
+
+
+def odd_gap_resonance() -> dict:
+    """(slow: minutes) The benchmark twin's odd gap mode at the default panelling, against its converged location and
+    a pole fitted to the solver's response (tests/test_resonance.py)."""
+    import figures_measured as fm
+
+    sec, res = fm.twin_resonances()
+    r = fm.odd_gap_mode(res)
+    fit = fm.odd_mode_pole_fit(sec, res)
+    src = "benchmark twin, default panelling; tests/figures_measured.py; tests/test_resonance.py"
+    ref = f"converged lambda/B = {fm.ODD_LAM_CONVERGED}, Q = {fm.ODD_Q_CONVERGED} (141/200/283 panels)"
+    return {"odd_mode_lambda": _fig(r["lambda_over_b"], "", 5, ref, src),
+            "odd_mode_lambda_error": _fig(100 * r["lambda_error"], "%", 2, ref, src),
+            "odd_mode_q": _fig(r["q"], "", 4, ref, src),
+            "odd_mode_q_error": _fig(100 * r["q_error"], "%", 2, ref, src),
+            "odd_mode_fit_residual": _fig(fit["residual"], "", 1, "least-squares pole fit", src, kind="roundoff"),
+            "odd_mode_fit_half_width": _fig(100 * fit["half_width"], "%", 2, "least-squares pole fit", src)}
+
+
+def strip_panelling() -> dict:
+    """SWATH 4's largest section at the default strip panelling, one level (tests/test_panel_accuracy.py)."""
+    import figures_measured as fm
+
+    r = fm.strip_panelling_swath4()
+    src = (f"SWATH 4's largest section, {r['n_panels']} panels (strip panel rule), richardson=False; "
+           "tests/figures_measured.py; tests/test_panel_accuracy.py")
+    ref = "Richardson limit of 2N/4N panels, same rule"
+    return {"strip_panel_radiation": _fig(100 * r["radiation"], "%", 2, ref, src),
+            "strip_panel_diffraction": _fig(100 * r["diffraction"], "%", 2, ref, src),
+            "strip_panel_froude_krylov": _fig(100 * r["froude_krylov"], "%", 2, ref, src)}
+
+
+def cut_loads_hand() -> dict:
+    """Every standard, deck and strut cut against hand values (tests/test_cut_loads_closed_form.py)."""
+    import figures_measured as fm
+
+    r = fm.cut_loads_closed_form()
+    src = "box-section twin, prescribed pressure, mass and motions; tests/figures_measured.py; " \
+          "tests/test_cut_loads_closed_form.py"
+    ref = "closed-form hand values"
+    return {"cuts_hand_force": _fig(r["force_error"], "", 1, ref, src, kind="roundoff"),
+            "cuts_hand_moment_over_bound": _fig(r["moment_over_bound"], "", 1, "<= 1 (the midpoint rule's exact bound)",
+                                                src, kind="roundoff"),
+            "cuts_hand_moment_bound": _fig(r["moment_bound"], "", 1, ref, src)}
+
+
+def prismatic_pipeline() -> dict:
+    """The strip pipeline on the prismatic twin mesh: strip against 2D times length, cut balance
+    (tests/test_analysis.py), mapped pressure and balanced load cases (tests/test_loadcases.py)."""
+    import figures_measured as fm
+    from test_loadcases import structured_mesh
+
+    a = fm.prismatic_analysis()
+    r = fm.prismatic_mesh_hull(a)
+    src = "prismatic twin mesh (4 stations, 40 panels); tests/figures_measured.py; tests/test_analysis.py"
+    out = {"mesh_strip_raos": _fig(r["raos"], "", 1, "2D model times the length (exact)", src, kind="roundoff"),
+           "mesh_strip_loads": _fig(r["loads"], "", 1, "2D model times the length (exact)", src, kind="roundoff"),
+           "mesh_cuts_p_against_q": _fig(r["p_against_q"], "", 1, "equations of motion", src, kind="roundoff")}
+    b = fm.prismatic_analysis(adapt=False, n_frequencies=16)
+    mesh = structured_mesh()
+    err = np.max([fm.mapped_pressure(b, mesh, m) for m in ("2d", "strip")], axis=0)
+    src = "prismatic twin, structured FE mesh; tests/figures_measured.py; tests/test_loadcases.py"
+    for k, name in enumerate(("sway", "heave", "roll")):
+        out[f"mapped_pressure_{name}"] = _fig(100 * err[k], "%", 2, "section forces times length", src)
+    _, _, rf, rm = fm.balanced_mesh_mass_cases(b)
+    out["balanced_cases_residual"] = _fig(max(rf, rm), "", 1, "equilibrium", src, kind="roundoff")
+    return out
+
+
+def ccx_small_decks() -> dict:
+    """Small decks run by ccx: two unconnected bodies, the shell pressure offset
+    (tests/test_deck_checks.py). Needs ccx."""
+    import figures_measured as fm
+
+    ccx = shutil.which("ccx")
+    if ccx is None:
+        raise SystemExit("validation_figures: ccx (CalculiX) is not on PATH; the deck figures need it")
+    src = "ccx 2.20; tests/figures_measured.py; tests/test_deck_checks.py"
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for bal in (True, False):
+            r = fm.two_components_reactions(ccx, Path(tmp) / f"b{bal}", bal)
+            name = "balanced" if bal else "unbalanced"
+            out[f"two_bodies_{name}"] = _fig(r["component_error"], "", 1, "each body's net load", src,
+                                             kind="roundoff")
+        out["box_unbalanced_reactions"] = _fig(fm.box_unbalanced_reactions(ccx, Path(tmp)), "", 1,
+                                               "minus the applied resultant", src.replace("test_deck_checks",
+                                                                                          "test_calculix"),
+                                               kind="roundoff")
+        for t in (0.01, 0.05):
+            r = fm.shell_offset_error(ccx, Path(tmp) / f"t{t}", t)
+            mm = int(round(t * 1000))
+            out[f"shell_offset_{mm}mm"] = _fig(r["offset"], "", 1, "exact resultant", src, kind="roundoff")
+            out[f"shell_no_offset_{mm}mm"] = _fig(100 * r["no_offset"], "%", 2, f"t/(2R) = {100 * t / 4:g} %", src)
+    return out
+
+
+def prism_strip_runs() -> dict:
+    """(slow: minutes) The prismatic twin's strip run against 4x panels, and its grid refinement at
+    every resonance (tests/test_accuracy.py)."""
+    import figures_measured as fm
+
+    a, ref = fm.prism_runs()
+    r = fm.prism_accuracy(a, ref)
+    g = fm.prism_grid_refinement(a)
+    src = "prismatic twin (4 stations), default panelling; tests/figures_measured.py; tests/test_accuracy.py"
+    ref4 = "the same run with 4x panels"
+    return {"prism_honesty": _fig(r["honesty"], "", 2, ref4, src),
+            "prism_worst_far": _fig(100 * r["worst_far"], "%", 2, ref4, src),
+            "prism_median_far_min": _fig(100 * r["median_far_min"], "%", 1, ref4, src),
+            "prism_median_far_max": _fig(100 * r["median_far_max"], "%", 1, ref4, src),
+            "prism_worst_near": _fig(100 * r["worst_near"], "%", 2, ref4, src),
+            "prism_refinement_worst": _fig(100 * g["worst"], "%", 2, "25 more points across each resonance", src),
+            "prism_refinement_peaks": _fig(g["checked"], "", len(str(g["checked"])), "25 more points across each resonance", src)}
+
+
+#: the SWATH 4 responses the validation page lists (response name, label)
+SWATH4_ROWS = (("crossdeck_midpoint/V2", "midpoint V2"), ("crossdeck_midpoint/M", "midpoint M"),
+               ("crossdeck_midpoint/V3", "midpoint V3"), ("motion/sway", "sway"), ("motion/heave", "heave"),
+               ("motion/roll", "roll"), ("motion/pitch", "pitch"), ("motion/yaw", "yaw"))
+
+
+def swath4_strip_accuracy() -> dict:
+    """(slow: minutes) SWATH 4's default strip run against 4x panels (tests/test_accuracy.py, slow)."""
+    import figures_measured as fm
+
+    r = fm.swath4_accuracy(*fm.swath4_against_4x())
+    src = "examples/swath4.toml at the defaults; tests/reference/swath4_4x.py; tests/figures_measured.py; " \
+          "tests/test_accuracy.py (slow)"
+    ref4 = "the same run with 4x panels"
+    out = {"swath4_honesty": _fig(r["honesty"], "", 2, ref4, src),
+           "swath4_worst": _fig(100 * r["worst"], "%", 2, ref4, src),
+           "swath4_estimate_over_actual_min": _fig(r["estimate_over_actual_min"], "", 2, ref4, src),
+           "swath4_estimate_over_actual_max": _fig(r["estimate_over_actual_max"], "", 2, ref4, src),
+           "swath4_frequencies": _fig(r["n_frequencies"], "", len(str(r["n_frequencies"])), ref4, src)}
+    other = [k for k in r["worst_by_response"] if not k.startswith(("crossdeck_midpoint/", "motion/"))]
+    out["swath4_other_cuts_worst"] = _fig(100 * max(r["worst_by_response"][k] for k in other), "%", 2, ref4, src)
+    for name, _ in SWATH4_ROWS:
+        key = name.replace("crossdeck_", "").replace("/", "_")
+        out[f"swath4_worst_{key}"] = _fig(100 * r["worst_by_response"][name], "%", 2, ref4, src)
+    return out
+
+
+def swath4_grid_refinement() -> dict:
+    """(slow: minutes) SWATH 4's adaptive grid at every resonance (tests/test_accuracy.py, slow)."""
+    import figures_measured as fm
+
+    r = fm.swath4_grid_refinement()
+    src = "examples/swath4.toml at the defaults; tests/figures_measured.py; tests/test_accuracy.py (slow)"
+    ref = "25 more points across each resonance"
+    return {"swath4_refinement_worst": _fig(100 * r["worst"], "%", 2, ref, src, response=r["worst_response"]),
+            "swath4_refinement_peaks": _fig(r["checked"], "", len(str(r["checked"])), ref, src),
+            "swath4_roll_q": _fig(r["roll_q"], "", 2, ref, src)}
+
+
+def fe_segment_ccx() -> dict:
+    """(slow: a minute) CalculiX on the SWATH 4 hull segment of examples/fe_segment.py
+    (tests/test_fe_end_to_end.py)."""
+    import figures_measured as fm
+
+    ccx = shutil.which("ccx")
+    if ccx is None:
+        raise SystemExit("validation_figures: ccx (CalculiX) is not on PATH; the segment figures need it")
+    with tempfile.TemporaryDirectory() as tmp:
+        r = fm.fe_segment(ccx, Path(tmp))
+    src = "examples/fe_segment.py, 6 m segment of SWATH 4; tests/figures_measured.py; tests/test_fe_end_to_end.py"
+    out = {"segment_reactions": _fig(100 * r["reaction_ratio"], "%", 2, "pressure resultant", src)}
+    for k in ("V2", "V3", "M"):
+        out[f"segment_section_{k}"] = _fig(100 * r["rel_error_ccx_vs_2d"][k], "%", 2,
+                                           "computed loads (2D model)", src)
+    return out
+
+
+def xdmf_series() -> dict:
+    """The XDMF phase series read back by vtkXdmfReader (tests/test_xdmf_vtk.py). Needs vtk."""
+    import figures_measured as fm
+
+    with tempfile.TemporaryDirectory() as tmp:
+        r = fm.xdmf_series(Path(tmp))
+    src = "closed box, 6 phases; tests/figures_measured.py; tests/test_xdmf_vtk.py"
+    return {"xdmf_integrals": _fig(max(r["pressure"], r["force"]), "", 1, "sum p A and the pressure resultant",
+                                   src, kind="roundoff")}
+
+
+def bundled_unbalanced() -> dict:
+    """(slow: a minute) The bundled whole-ship deck's unbalanced variant solved by ccx
+    (tests/test_bundled_fe.py)."""
+    import figures_measured as fm
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_config
+
+    ccx = shutil.which("ccx")
+    if ccx is None:
+        raise SystemExit("validation_figures: ccx (CalculiX) is not on PATH; the deck figures need it")
+    cfg = load_config(ROOT / "examples" / "swath4.toml")
+    a = analyse(cfg.hull(), cfg.settings(), cfg.mass(), source=str(cfg.path))
+    with tempfile.TemporaryDirectory() as tmp:
+        r = fm.bundled_unbalanced(a, cfg, ccx, Path(tmp))
+    src = "examples/swath4.toml's FE model, design wave, balance=False; tests/figures_measured.py; tests/test_bundled_fe.py"
+    return {"bundled_unbalanced_reaction": _fig(100 * r["reaction"], "%", 3, "the residual the manifest reports",
+                                                src),
+            "bundled_unbalanced_reported": _fig(100 * r["reported"], "%", 3, "the residual the manifest reports",
+                                                src),
+            "bundled_unbalanced_error": _fig(r["error"], "", 1, "the residual the manifest reports", src,
+                                             kind="roundoff")}
+
+
 CHEAP = (green_free_surface, ursell_circle, benchmark_twin, mirrored_twin, table4, twin_2d_cuts,
-         long_waves_and_prismatic_strip, panel_mesh_swath4)
+         long_waves_and_prismatic_strip, panel_mesh_swath4, green_integrals, gap_lid, twin_convergence,
+         twin_against_converged, strip_panelling, cut_loads_hand, prismatic_pipeline, ccx_small_decks, xdmf_series)
+#: the figures of tests that take minutes: ``--checks`` recomputes them; otherwise each keeps its
+#: stored value and the date it was measured
+SLOW_CHECKS = (irregular_frequency, odd_gap_resonance, twin_resonance_locations, prism_strip_runs,
+               swath4_strip_accuracy, swath4_grid_refinement, fe_segment_ccx, bundled_unbalanced)
 
 
 # -- slow figures: from a `swath-fe run examples/swath4.toml --compare` directory -------------------
@@ -344,12 +655,17 @@ PEAK_UNITS = {"M": "N m/m", "V2": "N/m", "V3": "N/m", "sway": "m/m", "heave": "m
 
 
 def _md(text: str) -> str:
-    return str(text).replace("|", "\\|").replace("*", "\\*").replace("_", "\\_").replace("$", "\\$")
+    """``text`` as Markdown table-cell text: pipes escaped everywhere, emphasis and math marks
+    outside `code spans` (whose text is literal)."""
+    parts = str(text).split("`")
+    for i in range(0, len(parts), 2):
+        parts[i] = parts[i].replace("*", "\\*").replace("_", "\\_").replace("$", "\\$")
+    return "`".join(parts).replace("|", "\\|")
 
 
 def page_tables(figures: dict) -> dict[str, str]:
     """The manual's generated validation tables (MyST Markdown), by name: ``checks``,
-    ``strip3d`` and ``ccx``. A figure missing from ``figures`` leaves its row out."""
+    ``strip3d``, ``ccx`` and ``tests``. A figure missing from ``figures`` leaves its row out."""
     checks = ["| check | reference | measured |", "| --- | --- | --- |"]
     for key, label in LABELS.items():
         if key in figures:
@@ -383,8 +699,138 @@ def page_tables(figures: dict) -> dict[str, str]:
     measured = {k: v.get("measured", "") for k, v in figures.items()}
     return {"checks": "\n".join(checks) + "\n",
             "strip3d": "\n".join(strip3d) + f"\n\nMeasured {measured.get('strip3d_crossdeck_midpoint_M_ratio', '')}.\n",
-            "ccx": "\n".join(ccx) + f"\n\nMeasured {measured.get('ccx_step01_reaction', '')}.\n"}
+            "ccx": "\n".join(ccx) + f"\n\nMeasured {measured.get('ccx_step01_reaction', '')}.\n",
+            "tests": tests_table(figures)}
 
+
+
+#: "Figures measured by the tests": (check, reference, measured (``{key}`` is a stored figure,
+#: printed at its precision), what the test enforces, the test)
+TEST_ROWS = (
+    ("Green function: closed form (principal-value integral), 5 points", "adaptive quadrature",
+     "{green_principal_value} (relative)", "1e-9", "test_green.py"),
+    ("Green function: panel integrals of G, dG/dn_P, dG/dn_q (5 panels, 6 points)", "adaptive quadrature",
+     "{green_panel_integrals}", "1e-9", "test_green.py"),
+    ("Green function: radiation condition, remainder times (K r)^2 at K r = 50-400", "outgoing wave",
+     "wave part exact to {green_radiation_wave}; changes fall 4x per doubling of r within {green_radiation_decay}",
+     "1e-9; 0.01", "test_green.py"),
+    ("gap lid: eps -> 0 gives the plain problem (benchmark twin)", "no lid",
+     "change {gap_lid_change} at eps = 1e-6; x {gap_lid_linearity} from eps = 1e-6 to 1e-4 (linear: 100)",
+     "1e-5, and 100 within 5 %", "test_hydro.py"),
+    ("irregular frequency of a box (K b / pi = coth(pi d / b), +-2 %, 201 points)", "200-panel solution",
+     "with removal {irregular_with_removal} (second difference {irregular_smoothness}); without: "
+     "{irregular_without_removal} (the spike, heave)", "3 %; spike > 5 % and 3x", "test_hydro.py"),
+    ("default panelling of the benchmark twin (nested, Richardson), default / 200 / 400 panels",
+     "their Richardson limit", "observed order {twin_order_min}-{twin_order_max}; default within "
+     "{twin_default_vs_limit}", "order > 1.5; 1 %", "test_hydro.py"),
+    ("default panelling of the benchmark twin: A, B, F, demihull loads at lambda/B = 0.35-20 outside 3 % "
+     "bands of the gap resonances, error with a floor of 10 % of the maximum",
+     "400/800-panel Richardson limit (`tests/reference/twin_converged.py`)",
+     "worst / median: A {twin_worst_added_mass} / {twin_median_added_mass}, B {twin_worst_damping} / "
+     "{twin_median_damping}, F {twin_worst_excitation} / {twin_median_excitation}, demihull loads "
+     "{twin_worst_demihull_loads} / {twin_median_demihull_loads}; the 100-panel level alone: "
+     "{twin_fine_worst_added_mass}, {twin_fine_worst_damping}, {twin_fine_worst_excitation}, "
+     "{twin_fine_worst_demihull_loads} worst",
+     "2 % worst; worst below 0.4 x and median below 0.25 x the single level's", "test_accuracy.py"),
+    ("honesty of the twin's three-level error estimate: actual / (2 x estimate + 0.5 % of the maximum)",
+     "same", "A {twin_honesty_added_mass}, B {twin_honesty_damping}, F {twin_honesty_excitation}, demihull "
+     "loads {twin_honesty_demihull_loads}; not vacuous: estimate / (20 x actual + 0.5 %) {twin_vacuity_added_mass}, "
+     "{twin_vacuity_damping}, {twin_vacuity_excitation}, {twin_vacuity_demihull_loads}; the two-level estimate "
+     "would reach {twin_two_level_estimate}", "1; 1 (three-level < 0.2, two-level > 1)", "test_accuracy.py"),
+    ("gap-resonance locations of the twin, default finder (extrapolated from 50/100 panels)", "same",
+     "frequency within {twin_resonance_extrapolated}; one level {twin_resonance_one_level_min}-"
+     "{twin_resonance_one_level_max}; actual error {twin_resonance_error_over_estimate} x the finder's estimate",
+     "0.05 %; 2 x", "test_accuracy.py"),
+    ("odd gap mode of the twin, default panelling, one level", "converged lambda/B = 1.57304, Q = 3957.7 "
+     "(141/200/283 panels)", "lambda/B {odd_mode_lambda} ({odd_mode_lambda_error}), Q {odd_mode_q} "
+     "({odd_mode_q_error})", "0.0064 in lambda/B, 45 in Q", "test_resonance.py"),
+    ("the same pole against a least-squares pole fit to the solver's response (33 points, +-8 half-widths)",
+     "fit", "fit residual {odd_mode_fit_residual}; half-width within {odd_mode_fit_half_width}",
+     "1e-4; 2 %", "test_resonance.py"),
+    ("default strip panelling (60, the strip panel rule), one level, SWATH 4's largest section: demihull "
+     "force of each potential", "Richardson limit from 120/240 panels (same rule)",
+     "radiation {strip_panel_radiation}, diffraction {strip_panel_diffraction}, Froude-Krylov "
+     "{strip_panel_froude_krylov}", "7.2 %, and 0.5 % for Froude-Krylov", "test_panel_accuracy.py"),
+    ("strip run, prismatic twin, default panelling, all cuts, components and motions, above 1.7 overall "
+     "beams outside 3 % of the gap resonances", "the same run with 4x panels",
+     "honesty {prism_honesty}; worst {prism_worst_far} (medians {prism_median_far_min}-"
+     "{prism_median_far_max}) away from the motion resonances, {prism_worst_near} inside their 3 % bands",
+     "honesty 1; 2 % away from the motion resonances", "test_accuracy.py"),
+    ("grid refinement at every resonance (gap and motion), prismatic twin", "25 more points across each",
+     "peak heights change {prism_refinement_worst} at worst ({prism_refinement_peaks} peaks)", "1 %",
+     "test_accuracy.py"),
+    ("SWATH 4 at the defaults (slow): every peak within 3 half-widths of a gap or motion resonance, "
+     "damped roll resonance (Q = {swath4_roll_q}) included", "25 more points across each resonance",
+     "worst {swath4_refinement_worst}, {swath4_refinement_peaks} peaks", "1 %", "test_accuracy.py (slow)"),
+    ("SWATH 4 strip run at the defaults (slow), all cuts, components and the five motions, "
+     "{swath4_frequencies} judged frequencies, motion resonances included",
+     "the same run with 4x panels (`tests/reference/swath4_4x.py`)",
+     "honesty {swath4_honesty} at worst; the estimate a median {swath4_estimate_over_actual_min}-"
+     "{swath4_estimate_over_actual_max} x the actual error; worst error (floor 10 %): midpoint V2 "
+     "{swath4_worst_midpoint_V2}, M {swath4_worst_midpoint_M}, V3 {swath4_worst_midpoint_V3}; junction and "
+     "strut-waterline cuts {swath4_other_cuts_worst}; sway {swath4_worst_motion_sway}, heave "
+     "{swath4_worst_motion_heave}, roll {swath4_worst_motion_roll}, pitch {swath4_worst_motion_pitch}, yaw "
+     "{swath4_worst_motion_yaw}", "honesty 1; 2 %", "test_accuracy.py (slow)"),
+    ("free-body cuts of every standard, deck and strut cut: V2, V3, M about the documented points",
+     "closed-form hand values (prescribed pressure, mass, motions)",
+     "force {cuts_hand_force}; moment {cuts_hand_moment_over_bound} x the midpoint rule's exact bound "
+     "({cuts_hand_moment_bound} of the loads)", "the bound; 1e-11 for forces", "test_cut_loads_closed_form.py"),
+    ("midpoint symmetry: heave out of V3 (2D model)", "exact", "{midpoint_symmetry_v3}", "1e-14",
+     "test_motions_loads.py"),
+    ("strip model of a mesh hull (prismatic twin) against its 2D model times length", "exact",
+     "RAOs {mesh_strip_raos}, loads {mesh_strip_loads}", "1e-12", "test_analysis.py"),
+    ("free-body cuts from P and from Q, strip model of the mesh hull", "equations of motion",
+     "{mesh_cuts_p_against_q}", "1e-11", "test_analysis.py"),
+    ("mapped hull pressure integrated over a prismatic twin FE mesh (2D and strip)",
+     "section forces times length", "sway {mapped_pressure_sway}, heave {mapped_pressure_heave}, roll "
+     "{mapped_pressure_roll}", "2.5 %", "test_loadcases.py"),
+    ("balanced load cases with the shell's own masses: pressure plus inertia", "equilibrium",
+     "{balanced_cases_residual}", "1e-12", "test_loadcases.py"),
+    ("CalculiX, SWATH 4 segment (`examples/fe_segment.py`): support reactions", "pressure resultant",
+     "{segment_reactions}", "0.8 %", "test_fe_end_to_end.py"),
+    ("CalculiX midspan section V2, V3, M of the segment", "computed loads (2D model)",
+     "{segment_section_V2}, {segment_section_V3}, {segment_section_M}", "2 %", "test_fe_end_to_end.py"),
+    ("the bundled whole-ship deck, an unbalanced variant (design wave, balance=False)",
+     "the residual the manifest reports", "ccx reactions {bundled_unbalanced_reaction} of the pressure resultant "
+     "against {bundled_unbalanced_reported} reported; difference {bundled_unbalanced_error}", "1 %",
+     "test_bundled_fe.py"),
+    ("exporters: *DLOAD sign and OP=NEW, an unbalanced closed box (4 cases)", "minus the applied resultant",
+     "{box_unbalanced_reactions}", "1e-6", "test_calculix.py"),
+    ("two unconnected bodies, each on its own 3-2-1 supports (balanced / unbalanced cases)",
+     "each body's net load", "{two_bodies_balanced} / {two_bodies_unbalanced} of the pressure resultant",
+     "1e-5", "test_deck_checks.py"),
+    ("shell pressure offset, curved shell R = 2 m, t = 10 and 50 mm", "exact resultant",
+     "{shell_offset_10mm}, {shell_offset_50mm} with OFFSET=-0.5; without: {shell_no_offset_10mm}, "
+     "{shell_no_offset_50mm} (t/(2R): 0.25, 1.25 %)", "1e-5; without: t/(2R) within 10 %", "test_deck_checks.py"),
+    ("XDMF series read by vtkXdmfReader, whole dataset integrated per step", "sum p A and the pressure resultant",
+     "{xdmf_integrals}", "1e-12", "test_xdmf_vtk.py"),
+)
+
+
+def _fill(template: str, figures: dict) -> str | None:
+    """``template`` with every ``{key}`` replaced by the stored figure; None if one is missing."""
+    import re
+
+    keys = re.findall(r"\{(\w+)\}", template)
+    if any(k not in figures for k in keys):
+        return None
+    return re.sub(r"\{(\w+)\}", lambda m: fmt(figures[m.group(1)]), template)
+
+
+def tests_table(figures: dict) -> str:
+    """The manual's table of the figures the tests enforce (MyST Markdown), from ``figures``;
+    a row with a figure not stored says so."""
+    import re
+
+    lines = ["| check | reference | measured | test enforces | test, measured |", "| --- | --- | --- | --- | --- |"]
+    for check, ref, measured, enforces, test in TEST_ROWS:
+        keys = re.findall(r"\{(\w+)\}", check + measured)
+        got = _fill(measured, figures)
+        dates = sorted({figures[k].get("measured", "") for k in keys if k in figures} - {""})
+        label = _fill(check, figures) or re.sub(r"\{\w+\}", "?", check)
+        lines.append(f"| {_md(label)} | {_md(ref)} | {_md(got) if got else 'not stored yet'} | {_md(enforces)} "
+                     f"| `tests/{test.split()[0]}`{' (slow)' if 'slow' in test else ''}, {', '.join(dates)} |")
+    return "\n".join(lines) + "\n"
 
 
 def fmt(fig: dict) -> str:
@@ -406,6 +852,8 @@ README_ROWS = (
     ("benchmark twin: damping against radiated energy flux / Haskind", "exact relations",
      ("twin_energy_flux", "twin_haskind")),
     ("Table-4 hulls: dimensions, displacement, areas", "the report's Table 4", ("table4_hulls",)),
+    ("SWATH 4 strip run at the defaults, every cut load and motion: worst discretisation error",
+     "the same run with 4x panels", ("swath4_worst",)),
     ("SWATH 4 midpoint M peak, strip / 3D", "Capytaine 3D", ("strip3d_crossdeck_midpoint_M_ratio",)),
     ("SWATH 4 junction V3 peak, strip / 3D", "Capytaine 3D", ("strip3d_crossdeck_strut_junction_V3_ratio",)),
     ("bundled FE model: ccx support reactions / pressure resultant, design case", "balanced: 0",
@@ -433,11 +881,15 @@ def agrees(stored: dict, new: dict) -> bool:
                                                                 - stored["digits"] + 1)
 
 
-def compute(slow_dir: Path | None = None) -> dict:
+def compute(slow_dir: Path | None = None, checks: bool = False, only: list[str] | None = None) -> dict:
+    """The figures: the cheap set, with ``checks`` the slow tests' set (:data:`SLOW_CHECKS`), with
+    ``slow_dir`` the strip/3D and ccx tables; ``only``: just the named functions of either set."""
     figures = {}
-    for f in CHEAP:
+    for f in CHEAP + SLOW_CHECKS:
+        if (only and f.__name__ not in only) or (not only and f not in CHEAP and not checks):
+            continue
         for k, v in f().items():
-            figures[k] = {**v, "cheap": True}
+            figures[k] = {**v, "cheap": f in CHEAP}
     if slow_dir is not None:
         for f in (strip_3d_table, ccx_table):
             for k, v in f(slow_dir).items():
@@ -477,6 +929,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--slow", type=Path, metavar="RUN_DIR",
                     help="output directory of `swath-fe run examples/swath4.toml --compare`")
+    ap.add_argument("--checks", action="store_true",
+                    help="also the figures of the slow tests (minutes: the SWATH 4 accuracy runs, the segment ccx run)")
+    ap.add_argument("--only", nargs="+", metavar="NAME", help="compute only these figure functions")
     ap.add_argument("--write", action="store_true", help=f"store the figures in {FIGURES.relative_to(ROOT)}")
     ap.add_argument("--readme", action="store_true", help="print the README's validation table")
     ap.add_argument("--compare-config", type=Path, metavar="PATH",
@@ -490,7 +945,7 @@ def main(argv=None) -> int:
         print(readme_table(stored))
         return 0
     today = _dt.date.today().isoformat()
-    new = compute(args.slow)
+    new = compute(args.slow, checks=args.checks, only=args.only)
     merged = dict(stored)
     for k, v in new.items():
         merged[k] = {**v, "measured": today}
@@ -499,6 +954,9 @@ def main(argv=None) -> int:
         print(f"{k:<48} {fmt(v):>14}{flag}")
     if args.write:
         FIGURES.parent.mkdir(parents=True, exist_ok=True)
+        # re-read: another run may have stored other figures meanwhile; this one replaces its own
+        merged = {**(json.loads(FIGURES.read_text())["figures"] if FIGURES.exists() else {}),
+                  **{k: {**v, "measured": today} for k, v in new.items()}}
         text = json.dumps({"generated_by": "benchmarks/validation_figures.py", "figures": merged}, indent=1,
                           sort_keys=True)
         tmp = FIGURES.with_suffix(".json.tmp")
