@@ -656,7 +656,7 @@ def prism_accuracy(a, ref) -> dict:
     gap resonances): ``honesty`` max |x - x_4x| / (2 e + 0.5 % of max |x_4x|); ``worst_far`` the
     error (floor 10 %) farther than 3 % from a motion resonance; ``median_far`` the medians' range;
     ``worst_near`` the error inside those bands (the Q-limited heave peak); ``n_far``."""
-    from swath_fe.analysis import judged_frequencies
+    from swath_fe.accuracy import judged_frequencies
 
     j = judged_frequencies(a.omega, a.stations, a.resonances)
     lam = a.wavelength
