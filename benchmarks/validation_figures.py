@@ -510,6 +510,35 @@ def swath4_grid_refinement() -> dict:
             "swath4_roll_q": _fig(r["roll_q"], "", 2, ref, src)}
 
 
+#: the hulls and response groups of :func:`error_estimate_honesty`: (label in figures_measured, key part)
+ESTIMATE_HULLS = (("SWATH 4", "swath4"), ("short-strut SWATH", "short_strut"))
+ESTIMATE_GROUPS = (("every response", "every"), ("loads, sway, heave, roll", "loads_motions"),
+                   ("motion/pitch", "pitch"), ("motion/yaw", "yaw"))
+
+
+def error_estimate_honesty() -> dict:
+    """(slow: minutes) The strip error estimate against the same run with 4x panels on SWATH 4 and
+    the short-strut SWATH (tests/test_error_estimate.py, slow): per hull and response group, the
+    share of points where actual <= estimate (``estimate_<hull>_<group>_honest``, %), the median
+    estimate / actual (``..._median``) and the number of points (``..._points``)."""
+    import figures_measured as fm
+
+    r = fm.error_estimate_honesty()
+    src = ("examples/swath4.toml (tests/reference/swath4_4x.json) and the short-strut SWATH "
+           "(tests/helpers_short_strut.py) at the defaults; tests/figures_measured.py; "
+           "tests/test_error_estimate.py::test_estimate_is_honest_and_useful_on_swath4_and_a_short_strut_swath (slow)")
+    ref4 = "the same run with 4x panels"
+    out = {}
+    for hull, h in ESTIMATE_HULLS:
+        for group, g in ESTIMATE_GROUPS:
+            f = r[hull][group]
+            key = f"estimate_{h}_{g}"
+            out[f"{key}_honest"] = _fig(100 * f["honest"], "%", 3, ref4, src)
+            out[f"{key}_median"] = _fig(f["median_ratio"], "", 3, ref4, src)
+            out[f"{key}_points"] = _fig(f["points"], "", len(str(f["points"])), ref4, src)
+    return out
+
+
 def fe_segment_ccx() -> dict:
     """(slow: a minute) CalculiX on the SWATH 4 hull segment of examples/fe_segment.py
     (tests/test_fe_end_to_end.py)."""
@@ -568,7 +597,8 @@ CHEAP = (green_free_surface, ursell_circle, benchmark_twin, mirrored_twin, table
 #: the figures of tests that take minutes: ``--checks`` recomputes them; otherwise each keeps its
 #: stored value and the date it was measured
 SLOW_CHECKS = (irregular_frequency, odd_gap_resonance, twin_resonance_locations, prism_strip_runs,
-               swath4_strip_accuracy, swath4_grid_refinement, fe_segment_ccx, bundled_unbalanced)
+               swath4_strip_accuracy, swath4_grid_refinement, fe_segment_ccx, bundled_unbalanced,
+               error_estimate_honesty)
 
 
 # -- slow figures: from a `swath-fe run examples/swath4.toml --compare` directory -------------------
@@ -704,6 +734,12 @@ def page_tables(figures: dict) -> dict[str, str]:
 
 
 
+def _estimate_cells(group: str) -> str:
+    """The validation page's template of one response group of :func:`error_estimate_honesty`, both hulls."""
+    return " / ".join(f"{{estimate_{h}_{group}_honest}} of {{estimate_{h}_{group}_points}} (median "
+                      f"{{estimate_{h}_{group}_median}})" for _, h in ESTIMATE_HULLS)
+
+
 #: "Figures measured by the tests": (check, reference, measured (``{key}`` is a stored figure,
 #: printed at its precision), what the test enforces, the test)
 TEST_ROWS = (
@@ -771,6 +807,14 @@ TEST_ROWS = (
      "strut-waterline cuts {swath4_other_cuts_worst}; sway {swath4_worst_motion_sway}, heave "
      "{swath4_worst_motion_heave}, roll {swath4_worst_motion_roll}, pitch {swath4_worst_motion_pitch}, yaw "
      "{swath4_worst_motion_yaw}", "honesty 1; 2 %", "test_accuracy.py (slow)"),
+    ("strip error estimate honest and useful (slow): SWATH 4 / the short-strut SWATH at the defaults, every "
+     "cut load and motion at every judged frequency (above 1.7 overall beams, 3 % from the gap resonances, "
+     "motion resonances included); errors relative to max(|H_4x|, 0.1 max |H_4x|)",
+     "the same run with 4x panels",
+     "points with actual <= estimate: every response " + _estimate_cells("every") + "; loads, sway, heave, roll "
+     + _estimate_cells("loads_motions") + "; pitch alone " + _estimate_cells("pitch") + "; yaw alone "
+     + _estimate_cells("yaw"),
+     "99 %, median estimate / actual <= 4; pitch, yaw alone 98.5 %, median <= 4", "test_error_estimate.py (slow)"),
     ("free-body cuts of every standard, deck and strut cut: V2, V3, M about the documented points",
      "closed-form hand values (prescribed pressure, mass, motions)",
      "force {cuts_hand_force}; moment {cuts_hand_moment_over_bound} x the midpoint rule's exact bound "
@@ -854,6 +898,11 @@ README_ROWS = (
     ("Table-4 hulls: dimensions, displacement, areas", "the report's Table 4", ("table4_hulls",)),
     ("SWATH 4 strip run at the defaults, every cut load and motion: worst discretisation error",
      "the same run with 4x panels", ("swath4_worst",)),
+    ("strip error estimate, every cut load and motion: share of points with actual error <= estimate, SWATH 4 / "
+     "short-strut SWATH", "the same run with 4x panels",
+     ("estimate_swath4_every_honest", "estimate_short_strut_every_honest")),
+    ("the same: median estimate / actual error, SWATH 4 / short-strut SWATH", "the same run with 4x panels",
+     ("estimate_swath4_every_median", "estimate_short_strut_every_median")),
     ("SWATH 4 midpoint M peak, strip / 3D", "Capytaine 3D", ("strip3d_crossdeck_midpoint_M_ratio",)),
     ("SWATH 4 junction V3 peak, strip / 3D", "Capytaine 3D", ("strip3d_crossdeck_strut_junction_V3_ratio",)),
     ("bundled FE model: ccx support reactions / pressure resultant, design case", "balanced: 0",
@@ -931,7 +980,9 @@ def main(argv=None) -> int:
                     help="output directory of `swath-fe run examples/swath4.toml --compare`")
     ap.add_argument("--checks", action="store_true",
                     help="also the figures of the slow tests (minutes: the SWATH 4 accuracy runs, the segment ccx run)")
-    ap.add_argument("--only", nargs="+", metavar="NAME", help="compute only these figure functions")
+    ap.add_argument("--only", nargs="+", metavar="NAME",
+                    help="compute only these figure functions (cheap or slow, e.g. error_estimate_honesty); "
+                         "the other figures keep their stored value and date")
     ap.add_argument("--write", action="store_true", help=f"store the figures in {FIGURES.relative_to(ROOT)}")
     ap.add_argument("--readme", action="store_true", help="print the README's validation table")
     ap.add_argument("--compare-config", type=Path, metavar="PATH",
@@ -944,6 +995,10 @@ def main(argv=None) -> int:
     if args.readme:
         print(readme_table(stored))
         return 0
+    known = {f.__name__ for f in CHEAP + SLOW_CHECKS}
+    if args.only and set(args.only) - known:
+        ap.error(f"--only: no figure function {sorted(set(args.only) - known)}; the figure functions are "
+                 f"{', '.join(sorted(known))}")
     today = _dt.date.today().isoformat()
     new = compute(args.slow, checks=args.checks, only=args.only)
     merged = dict(stored)

@@ -794,6 +794,78 @@ def swath4_grid_refinement() -> dict:
             "roll_q": roll.q_factor, "motion_resonances": sorted({(r.mode, r.model) for r in a.motion_resonances})}
 
 
+# -- the error estimate: honest and useful (tests/test_error_estimate.py, slow; issue 25) ------------
+
+
+#: the strip motions whose estimate is swath_fe.accuracy.moment_mode_errors (fore-aft moments in
+#: beam seas), judged alone as well as pooled
+MOMENT_MODES = ("motion/pitch", "motion/yaw")
+
+
+def estimate_against(a, ref: dict, names) -> dict:
+    """The error estimate of the run ``a`` against the reference ``ref`` ({response: (n_omega,)
+    complex}), pooled over the responses ``names`` at every frequency of ``a``: errors relative to
+    max(|H_ref|, 0.1 max |H_ref|) per response. ``honest`` the share of points where actual <=
+    estimate, ``median_ratio`` the median estimate / actual, ``points``, ``honest_points``,
+    ``median_actual``, ``worst_actual``, ``worst_estimate`` (fractions)."""
+    got = responses(a)
+    A, E = [], []
+    for name in names:
+        x, e = got[name]
+        r = ref[name]
+        den = np.maximum(np.abs(r), 0.1 * np.abs(r).max())
+        A.append(np.abs(x - r) / den)
+        E.append(e / den)
+    A, E = np.concatenate(A), np.concatenate(E)
+    ok = A <= E
+    return {"honest": float(np.mean(ok)), "median_ratio": float(np.median(E / np.maximum(A, 1e-300))),
+            "points": int(A.size), "honest_points": int(ok.sum()), "median_actual": float(np.median(A)),
+            "worst_actual": float(A.max()), "worst_estimate": float(E.max())}
+
+
+def estimate_groups(a, ref: dict) -> dict:
+    """:func:`estimate_against` for ``every response``, ``loads, sway, heave, roll`` (all but pitch
+    and yaw), ``motion/pitch`` and ``motion/yaw`` alone, and ``by_response`` (each alone)."""
+    names = list(ref)
+    rest = [n for n in names if n not in MOMENT_MODES]
+    out = {"every response": estimate_against(a, ref, names), "loads, sway, heave, roll": estimate_against(a, ref, rest)}
+    out.update({m: estimate_against(a, ref, [m]) for m in MOMENT_MODES})
+    out["by_response"] = {n: estimate_against(a, ref, [n]) for n in names}
+    return out
+
+
+def short_strut_against_4x():
+    """(slow, minutes) The short-strut SWATH (tests/helpers_short_strut.py) at its defaults on its
+    judged frequencies (every k-th, at most 36, and all within three half-widths of a motion
+    resonance: the selection of tests/reference/swath4_4x.py), and the same run with 4x panels
+    there: (Analysis, {response: 4x value})."""
+    from swath_fe.accuracy import judged_frequencies
+    from swath_fe.analysis import analyse
+
+    from helpers_short_strut import short_strut_case
+
+    hull, settings, mass = short_strut_case()
+    d = analyse(hull, settings, mass)
+    idx = np.nonzero(judged_frequencies(d.omega, d.stations, d.resonances))[0]
+    keep = set(idx[:: max(1, int(np.ceil(idx.size / 36)))].tolist())
+    for r in d.motion_resonances:
+        keep |= set(idx[np.abs(d.omega[idx] - r.omega) < 3 * r.half_width].tolist())
+    omega = d.omega[sorted(keep)]
+    a = analyse(hull, replace(settings, omega=omega), mass)
+    fine = analyse(hull, replace(settings, n_panels=4 * settings.n_panels, omega=omega), mass)
+    return a, {k: v for k, (v, _) in responses(fine).items()}
+
+
+def error_estimate_honesty() -> dict:
+    """(slow, minutes) tests/test_error_estimate.py::test_estimate_is_honest_and_useful_on_swath4_and_a_short_strut_swath:
+    the strip error estimate at the defaults against the same run with 4x panels, on SWATH 4
+    (tests/reference/swath4_4x.json, :func:`swath4_against_4x`) and on the short-strut SWATH
+    (:func:`short_strut_against_4x`): {"SWATH 4": groups, "short-strut SWATH": groups}, each
+    :func:`estimate_groups`."""
+    return {"SWATH 4": estimate_groups(*swath4_against_4x()),
+            "short-strut SWATH": estimate_groups(*short_strut_against_4x())}
+
+
 # -- CalculiX on real models (slow: an analysis and ccx runs) --------------------------------------
 
 

@@ -26,6 +26,10 @@ fine level, and the floor 1e-4 of the response's largest value.
   halving the run sum fails both); honest at >= 98.5 % of the
   points each (the yaw misses one point on each hull) and median e / actual <= 4
   on both hulls, and every response pooled honest at >= 99 % with median <= 4 (slow).
+
+The slow test's measurement is tests/figures_measured.py's error_estimate_honesty(),
+which benchmarks/validation_figures.py --checks stores (docs/validation/figures.json)
+for the README's validation table and the manual's validation page.
 """
 
 import json
@@ -36,7 +40,7 @@ import numpy as np
 import pytest
 
 from swath_fe.analysis import analyse
-from swath_fe.accuracy import ERROR_FLOOR, EXTRAPOLANT_ERROR_SCALE, judged_frequencies
+from swath_fe.accuracy import ERROR_FLOOR, EXTRAPOLANT_ERROR_SCALE
 from swath_fe.conventions import COMPONENTS, STANDARD_CUTS
 from swath_fe.cut_loads import cut_loads
 from swath_fe.roll_damping import damp_strip
@@ -228,72 +232,32 @@ def test_floor_ignores_the_short_waves():
         assert np.allclose(e, want, rtol=1e-6, atol=0), name
 
 
-def _judge(a, ref, skip=()):
-    """(actual, estimate) relative to max(|H_4x|, 0.1 max |H_4x|), pooled over every response but ``skip``."""
-    A, E = [], []
-    for name, (x, e) in _responses(a).items():
-        if name in skip:
-            continue
-        r = ref[name]
-        den = np.maximum(np.abs(r), 0.1 * np.abs(r).max())
-        A.append(np.abs(x - r) / den)
-        E.append(e / den)
-    return np.concatenate(A), np.concatenate(E)
-
-
-def _figures(label, A, E):
-    honest = float(np.mean(A <= E))
-    useful = float(np.median(E / np.maximum(A, 1e-300)))
-    print(f"{label}: {A.size} judged points; actual <= estimate at {honest:.1%}; median estimate / actual "
-          f"{useful:.2f}; median actual {np.median(A):.2e}, worst actual {A.max():.2%}, worst estimate {E.max():.2%}")
-    return honest, useful
+def _print(label, group, g):
+    print(f"{label}, {group}: {g['points']} judged points; actual <= estimate at {g['honest']:.1%}; median "
+          f"estimate / actual {g['median_ratio']:.2f}; median actual {g['median_actual']:.2e}, worst actual "
+          f"{g['worst_actual']:.2%}, worst estimate {g['worst_estimate']:.2%}")
 
 
 @pytest.mark.slow
 def test_estimate_is_honest_and_useful_on_swath4_and_a_short_strut_swath():
-    import hashlib
+    # SWATH 4 against its stored 4x-panel run (tests/reference/swath4_4x.py); the
+    # short-strut SWATH against its own 4x run on its judged frequencies.  The
+    # measurement is tests/figures_measured.py's, which validation_figures.py
+    # --checks stores for the README and the validation page.
+    import figures_measured as fm
 
-    from swath_fe.config import load_example
-
-    from helpers_short_strut import short_strut_case
-
-    # SWATH 4 against its stored 4x-panel run (tests/reference/swath4_4x.py)
-    doc = json.loads(SWATH4_REF.read_text())
-    hull, settings, mass, cfg = load_example(ROOT / "examples" / "swath4.toml")
-    assert hashlib.sha256((ROOT / "examples" / cfg["hull"]["file"]).read_bytes()).hexdigest() == doc["hull_sha256"]
-    a = analyse(hull, replace(settings, omega=np.asarray(doc["omega"])), mass)
-    ref = {k: np.asarray(v["real"]) + 1j * np.asarray(v["imag"]) for k, v in doc["responses"].items()}
-    swath4 = _judge_all("SWATH 4", a, ref)
-
-    # the short-strut SWATH: its default run, then 4x panels on its judged
-    # frequencies (every k-th, at most 36, and all within three half-widths of
-    # a motion resonance: the selection of tests/reference/swath4_4x.py)
-    hull, settings, mass = short_strut_case()
-    d = analyse(hull, settings, mass)
-    idx = np.nonzero(judged_frequencies(d.omega, d.stations, d.resonances))[0]
-    keep = set(idx[:: max(1, int(np.ceil(idx.size / 36)))].tolist())
-    for r in d.motion_resonances:
-        keep |= set(idx[np.abs(d.omega[idx] - r.omega) < 3 * r.half_width].tolist())
-    omega = d.omega[sorted(keep)]
-    a = analyse(hull, replace(settings, omega=omega), mass)
-    fine = analyse(hull, replace(settings, n_panels=4 * settings.n_panels, omega=omega), mass)
-    ref = {k: v for k, (v, _) in _responses(fine).items()}
-    short = _judge_all("short-strut SWATH", a, ref)
-    for label, figs in (("SWATH 4", swath4), ("short-strut SWATH", short)):
-        for group, (honest, useful) in figs.items():
+    figs = fm.error_estimate_honesty()
+    for label, groups in figs.items():
+        for name, g in groups["by_response"].items():
+            _print(label, name, g)
+        for group, g in groups.items():
+            if group == "by_response":
+                continue
+            _print(label, group, g)
             # pitch and yaw alone: 98.5 %, so that the yaw may miss one point
             # of its 88-89 (measured: SWATH 4 at 52.6 m, 1.9 overall beams, 0.58 %
             # against 0.38 %; the short-strut SWATH at 298 m, 0.44 % against 0.44 %)
-            assert honest >= (0.985 if group in MOMENT_MODES else 0.99), (label, group, honest)
-            assert useful <= 4.0, (label, group, useful)
-
-
-def _judge_all(label, a, ref):
-    """Print the figures of every response, pooled and alone; return
-    {'every response', 'loads, sway, heave, roll', 'motion/pitch',
-    'motion/yaw'} -> (honest fraction, median estimate / actual)."""
-    alone = {name: _figures(f"{label}, {name}", *_judge(a, {name: ref[name]}, skip=set(ref) - {name})) for name in ref}
-    out = {"every response": _figures(f"{label}, every response", *_judge(a, ref)),
-           "loads, sway, heave, roll": _figures(f"{label}, loads, sway, heave, roll", *_judge(a, ref, MOMENT_MODES))}
-    out.update({name: alone[name] for name in MOMENT_MODES})
-    return out
+            assert g["honest"] >= (0.985 if group in MOMENT_MODES else 0.99), (label, group, g["honest"])
+            assert g["median_ratio"] <= 4.0, (label, group, g["median_ratio"])
+    assert set(figs) == {"SWATH 4", "short-strut SWATH"}
+    assert all(set(g) >= {"every response", "loads, sway, heave, roll", *MOMENT_MODES} for g in figs.values())
