@@ -544,7 +544,7 @@ def balanced_mesh_mass_cases(a):
     from test_loadcases import structured_mesh
 
     from swath_fe.loadcases import build_load_cases, regular_cases
-    from swath_fe.loadcases.mapping import pressure_resultant_residual
+    from swath_fe.loadcases.balance import pressure_resultant_residual
 
     m = structured_mesh(thickness=np.full(structured_mesh().n_faces, 0.012), density=7850.0)
     wcs = regular_cases(omega=1.3, phases_deg=(0.0, 90.0), amplitude=1.5)
