@@ -56,9 +56,9 @@ from scipy.special import k0, k1
 from .green import green, green_gradient
 
 EULER_GAMMA = 0.57721566490153286061
-_H_STEP = 0.15  # trapezoid step in ln t: error ~ exp(-2 pi (pi/8) / h) ~ 1e-7
+_H_STEP = 0.125  # trapezoid step in ln t: error ~ exp(-2 pi (pi/8) / h) ~ 3e-9
 _T_DECAY = 42.0  # upper end: exp(-t |w| cos(pi/8)) below exp(-38)
-_T_LOW = 1e-10  # lower end in units of 1/K
+_T_LOW = 1e-8  # lower end of t, in units of K (the integrand is finite at t = 0)
 _CHUNK = 4000  # pairs per ray batch (memory: chunk x nodes complex)
 
 
@@ -105,36 +105,49 @@ def _ray(Ya, zeta, K, kx, m0):
     -------
     D, D_Y, D_zeta : (N,) float (1, 1/m, 1/m)
         D = -2 Re int_ray exp(i m Ya) [exp(mu zeta)/(mu - K) - exp(m zeta)/(m - m0)] dm.
+
+    The ray angle of each pair is the one of (pi/8, pi/4, 3 pi/8) nearest to
+    the steepest-descent direction pi - arg(zeta + i Ya), so that everything
+    that depends on the node only (m, mu and the two pole factors) is
+    computed once per angle and the pairs cost two complex exponentials a
+    node; the pairs are sorted by |zeta + i Ya| so that each batch stops at
+    the node where its slowest-decaying pair has decayed.
     """
     N = Ya.size
     D = np.empty(N)
     DY = np.empty(N)
     DZ = np.empty(N)
-    for a in range(0, N, _CHUNK):
-        sl = slice(a, min(a + _CHUNK, N))
-        y, z = Ya[sl], zeta[sl]
-        w = z + 1j * y
-        aw = np.abs(w)
-        th = np.angle(w)
-        alpha = np.clip(np.pi - th, np.pi / 8, 3 * np.pi / 8)
-        s_lo = np.log(_T_LOW / K)
-        s_hi = np.log(_T_DECAY / (np.cos(np.pi / 8) * aw.min()))
-        n = int(np.ceil((s_hi - s_lo) / _H_STEP)) + 1
-        s = np.linspace(s_lo, s_hi, n)
-        h = s[1] - s[0]
-        t = np.exp(s)
-        e = np.exp(1j * alpha)[:, None]
-        m = t[None, :] * e
+    w = zeta + 1j * Ya
+    aw = np.abs(w)
+    angles = np.array([1.0, 2.0, 3.0]) * np.pi / 8
+    ia = np.argmin(np.abs((np.pi - np.angle(w))[:, None] - angles[None, :]), axis=1)
+    s_lo = np.log(_T_LOW * K)
+    s_top = np.log(_T_DECAY / (np.cos(np.pi / 8) * max(aw.min(), 1e-300)))
+    s = np.arange(s_lo, s_top + _H_STEP, _H_STEP)
+    t = np.exp(s)
+    for k, alpha in enumerate(angles):
+        sel = np.flatnonzero(ia == k)
+        if not sel.size:
+            continue
+        sel = sel[np.argsort(aw[sel])[::-1]]  # largest |w| first: the shortest node ranges
+        e = np.exp(1j * alpha)
+        m = t * e
         mu = np.sqrt(m * m + kx * kx)
-        ey = np.exp(1j * m * y[:, None])
-        f = np.exp(mu * z[:, None]) / (mu - K)
-        f2 = np.exp(m * z[:, None]) / (m - m0)
-        wt = (h * t)[None, :] * e * ey  # dm = t e^{i alpha} ds
-        wt[:, 0] *= 0.5
-        wt[:, -1] *= 0.5
-        D[sl] = -2.0 * np.sum(wt * (f - f2), axis=1).real
-        DY[sl] = -2.0 * np.sum(wt * (1j * m) * (f - f2), axis=1).real
-        DZ[sl] = -2.0 * np.sum(wt * (mu * f - m * f2), axis=1).real
+        wt = _H_STEP * t * e  # dm = t e^{i alpha} ds (trapezoid; the ends are negligible)
+        inv1 = wt / (mu - K)
+        inv2 = wt / (m - m0)
+        V1 = np.stack([inv1, 1j * m * inv1, mu * inv1], axis=1)
+        V2 = np.stack([inv2, 1j * m * inv2, m * inv2], axis=1)
+        for a in range(0, sel.size, _CHUNK):
+            idx = sel[a:a + _CHUNK]
+            n = int(np.searchsorted(s, np.log(_T_DECAY / (np.cos(np.pi / 8) * aw[idx].min())))) + 1
+            n = min(n, s.size)
+            z = zeta[idx, None]
+            y = Ya[idx, None]
+            E1 = np.exp(mu[None, :n] * z + 1j * m[None, :n] * y)
+            E2 = np.exp(m[None, :n] * (z + 1j * y))
+            R = -2.0 * (E1 @ V1[:n] - E2 @ V2[:n]).real
+            D[idx], DY[idx], DZ[idx] = R[:, 0], R[:, 1], R[:, 2]
     return D, DY, DZ
 
 

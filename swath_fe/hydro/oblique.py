@@ -1,0 +1,277 @@
+"""The section's incident and diffraction problems in oblique waves at zero speed.
+
+A long cylinder of constant section in waves of heading beta (theory.md
+section 1: the direction the waves travel toward, from +x toward +y) has the
+incident potential
+
+    phi_I = -i (g / w) exp(K z + i K y sin beta) exp(i kx x),   kx = K cos beta,
+
+and, the body being uniform in x, a diffraction potential of the same x
+phase, phi_D = phi_d(y, z) exp(i kx x).  The section part solves the exact
+two-dimensional problem of the long cylinder (docs/theory/oblique.md):
+phi_yy + phi_zz = kx^2 phi, phi_z = K phi on z = 0, outgoing waves
+exp(K z +- i m0 y) with m0 = K |sin beta|, and d phi_d/dn = -d phi_I/dn on the
+section contour.  It is solved with the panels, the potential formulation
+(Green's identity), the interior-lid extinction rows and the twin-hull
+symmetry of :mod:`.solver`, with the oblique-wave Green function of
+:mod:`.green_oblique` in place of the 2D one.  At beta = 90 degrees kx = 0 and
+the Green function, the panels, the matrices and the linear systems are those
+of :func:`.solver.solve` (the correction is skipped, not evaluated), so the
+result equals the beam-sea one to round-off.
+
+Symmetry: G_k depends on |y - xi|, so a mirrored (twin) section is still solved
+on one demihull as an even and an odd problem.  The incident wave is not
+symmetric about y = 0 at any heading: its body condition is split into the
+even part (cos(K y sin beta)) and the odd part (i sin(K y sin beta)), each
+solved in its class, and the diffraction potential on the image demihull is
+even part minus odd part.  Heave radiation is even, sway and roll odd.
+
+The radiation problems of strip theory do not depend on the heading (they
+are the 2D problems of :func:`.solver.solve`, kx = 0); the radiation
+potentials returned here are those of the same oblique problem (a section
+oscillating with the x phase exp(i kx x)), which the Haskind relation needs.
+
+May import numpy, the ground floor and the hydro modules section, solver,
+green_oblique and influence.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validators import frequencies, positive
+from .green_oblique import correction, section_wavenumbers
+from .section import PanelSet, Section
+from .solver import POTENTIALS, Panels, SectionProblem, _full_panels
+
+N_GAUSS = 6  # points per panel for the smooth correction C of the Green function
+_GX, _GW = np.polynomial.legendre.leggauss(N_GAUSS)
+
+
+@dataclass(frozen=True)
+class ObliqueSolution:
+    """One section in waves of one heading: per unit length and unit wave amplitude.
+
+    Every complex amplitude is the section value at x = 0; at station x it is
+    multiplied by :meth:`x_phase` (the incident wave's exp(i K x cos beta)).
+    Modes (sway, heave, roll) about the origin (centreplane, calm waterline).
+
+    Attributes
+    ----------
+    omega : (n_omega,) float, rad/s
+    wavenumber : (n_omega,) float, 1/m   K = w^2 / g
+    heading : float, degrees   (theory.md: toward which the waves travel)
+    kx : (n_omega,) float, 1/m   K cos beta, the axial wavenumber
+    m0 : (n_omega,) float, 1/m   K |sin beta|, the section-plane wavenumber of the scattered waves
+    pressure : (n_omega, 5, n_panels) complex, Pa
+        i w rho phi at the panel midpoints for the potentials of
+        :data:`~.solver.POTENTIALS`: incident and diffraction per unit wave
+        amplitude; sway, heave and roll per unit motion amplitude (m, m, rad)
+        of the oblique radiation problems (motion with the x phase exp(i kx x);
+        for the Haskind relation, not the heading-independent radiation of
+        strip theory).
+    froude_krylov : (n_omega, 3) complex, N/m, N/m, N m/m per m of wave amplitude
+    excitation : (n_omega, 3) complex
+        Froude-Krylov plus diffraction, from the diffraction pressure.
+    excitation_haskind : (n_omega, 3) complex
+        The same from the oblique radiation potentials (Haskind relation).
+    panels : Panels
+    rho, g : float
+    options : dict
+    """
+
+    omega: np.ndarray
+    wavenumber: np.ndarray
+    heading: float
+    kx: np.ndarray
+    m0: np.ndarray
+    pressure: np.ndarray
+    froude_krylov: np.ndarray
+    excitation: np.ndarray
+    excitation_haskind: np.ndarray
+    panels: Panels
+    rho: float
+    g: float
+    options: dict
+
+    def x_phase(self, x) -> np.ndarray:
+        """(n_omega, n_x) complex: exp(i K x cos beta) at stations x (m), the
+        factor that takes every amplitude of this solution from x = 0 to x."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        c = 0.0 if self.heading % 180.0 == 90.0 else math.cos(math.radians(self.heading))
+        return np.exp(1j * (self.wavenumber * c)[:, None] * x[None, :])
+
+    def force(self, which, mask=None) -> np.ndarray:
+        """(n_omega, 3) complex: integral of one potential's pressure times
+        (n2, n3, n4) dl over the panels (all, or ``mask``), N/m, N/m, N m/m."""
+        k = POTENTIALS.index(which) if isinstance(which, str) else int(which)
+        gn = self.panels.generalized_normals() * self.panels.lengths[:, None]
+        if mask is not None:
+            gn = gn * np.asarray(mask, dtype=float)[:, None]
+        return self.pressure[:, k, :] @ gn
+
+
+def _gauss_points(ps: PanelSet, n: int):
+    """(n, N_GAUSS, 2) chord points and (n, N_GAUSS) weights (m) of each panel."""
+    a, b = ps.start[:n], ps.end[:n]
+    t = 0.5 * (1.0 + _GX)
+    q = a[:, None, :] + t[None, :, None] * (b - a)[:, None, :]
+    w = 0.5 * _GW[None, :] * ps.lengths[:n, None]
+    return q, w
+
+
+def _correction_matrices(field, src: PanelSet, nb: int, K: float, kx: float, m0: float):
+    """Panel integrals of the correction C = G_k - G_2D(m0).
+
+    Returns
+    -------
+    S : (m, n) complex, m   int C ds over each source panel
+    Kd : (m, nb) complex    int dC/dn_q ds over the first nb (body) panels,
+                            n_q the panel normal (into the body), as in
+                            :class:`.influence.WaveInfluence`
+    """
+    m = field.shape[0]
+    n = src.n
+    q, w = _gauss_points(src, n)
+    P = np.broadcast_to(field[:, None, None, :], (m, n, N_GAUSS, 2))
+    Q = np.broadcast_to(q[None], (m, n, N_GAUSS, 2))
+    C, Cy, _, Ceta = correction(P[..., 0], P[..., 1], Q[..., 0], Q[..., 1], K, kx, m0)
+    shape = (m, n, N_GAUSS)
+    C, Cy, Ceta = C.reshape(shape), Cy.reshape(shape), Ceta.reshape(shape)
+    S = np.einsum("mng,ng->mn", C, w)
+    nrm = src.normals[:nb]
+    # d/dn_q = n_xi d/dxi + n_eta d/deta, and dC/dxi = -dC/dy.
+    dn = -Cy[:, :nb] * nrm[None, :, None, 0] + Ceta[:, :nb] * nrm[None, :, None, 1]
+    Kd = np.einsum("mng,ng->mn", dn, w[:nb])
+    return S, Kd
+
+
+def _heading(beta) -> float:
+    try:
+        b = float(beta)
+    except (TypeError, ValueError):
+        raise ValueError(f"heading beta must be a number of degrees, got {beta!r}") from None
+    if not math.isfinite(b):
+        raise ValueError(f"heading beta must be finite, got {beta!r}")
+    return b % 360.0
+
+
+MIN_SIN_HEADING = 0.02  # |sin beta| below this (within 1.15 deg of head or following seas) is refused
+
+
+def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: float = 9.81,
+                  irregular_removal: bool = True) -> ObliqueSolution:
+    """Incident, diffraction and exciting forces of a section at heading beta.
+
+    Parameters
+    ----------
+    section : Section
+        Any section :func:`.solver.solve` takes (mirrored twin hulls included).
+    omega : float or (n_omega,) array_like, rad/s
+    beta : float, degrees
+        Wave heading (toward which the waves travel, from +x toward +y); 90
+        is the beam sea of :func:`.solver.solve`.  |sin beta| must be at least
+        :data:`MIN_SIN_HEADING`: the exact long-cylinder problem is singular
+        at head and following seas (m0 -> 0, the scattered waves' amplitude
+        grows as 1 / sin beta; docs/theory/oblique.md).
+    rho, g : float
+    irregular_removal : bool, default True
+        Extinction rows on the interior waterplane, as :func:`.solver.solve`.
+
+    Returns
+    -------
+    ObliqueSolution
+
+    Raises
+    ------
+    ValueError
+        On a bad section, frequency or heading, naming the value.
+    """
+    if not isinstance(section, Section):
+        raise ValueError(f"section must be a swath_fe.hydro.Section, got {type(section).__name__}")
+    w = frequencies(omega)
+    rho = positive("rho", rho)
+    g = positive("g", g)
+    b = _heading(beta)
+    s_b = 0.0 if b % 180.0 == 0.0 else math.sin(math.radians(b))
+    if b % 180.0 == 90.0:
+        s_b = 1.0 if b == 90.0 else -1.0
+    if abs(s_b) < MIN_SIN_HEADING:
+        raise ValueError(f"heading beta = {beta!r} deg is within {math.degrees(math.asin(MIN_SIN_HEADING)):.2f} deg "
+                         "of head or following seas, where the long-cylinder problem is singular "
+                         "(|sin beta| must be >= MIN_SIN_HEADING)")
+    prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=0.0, formulation="potential")
+    nb = prob.nb
+    mirror = prob.mirror
+    body = prob.body
+    y_h, z_h = body.midpoints.T
+    n2h, n3h = body.normals.T
+    n4h = y_h * n3h - z_h * n2h
+    K_all = w**2 / g
+    kx_all, m0_all = section_wavenumbers(K_all, b)
+    full = section.full_panels()
+    nw, nfull = w.size, full.n
+    phi = np.zeros((nw, 5, nfull), dtype=complex)
+    for iw in range(nw):
+        om, K, kx, m0 = w[iw], K_all[iw], float(kx_all[iw]), float(m0_all[iw])
+        mats = prob.influence_batch(np.array([m0]))
+        mats = [(S[0], X[0]) for S, X in mats]
+        if kx > 0.0:
+            Cd = _correction_matrices(prob.field, prob.src, nb, K, kx, m0)
+            if mirror:
+                Cm = _correction_matrices(prob.field, prob.msrc, nb, K, kx, m0)
+                mats = [(mats[0][0] + Cd[0] + Cm[0], mats[0][1] + Cd[1] + Cm[1]),
+                        (mats[1][0] + Cd[0] - Cm[0], mats[1][1] + Cd[1] - Cm[1])]
+            else:
+                mats = [(mats[0][0] + Cd[0], mats[0][1] + Cd[1])]
+        c = -1j * g / om
+        ekz = np.exp(K * z_h)
+        ky = K * s_b
+        cosy, siny = np.cos(ky * y_h), np.sin(ky * y_h)
+        # Body condition of the diffraction potential: -d phi_I / dn, with
+        # d/dn exp(K z + i ky y) = K (n3 + i sin(beta) n2) exp(...).
+        if not mirror:
+            dI = c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * s_b * n2h)
+            V = np.stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h, -dI], axis=-1)
+            x = _solve(prob, mats[0], K, V)
+            phi[iw, 2], phi[iw, 3], phi[iw, 4], phi[iw, 1] = x.T
+        else:
+            dIe = c * K * ekz * (n3h * cosy - s_b * n2h * siny)
+            dIo = c * K * ekz * (1j * n3h * siny + 1j * s_b * n2h * cosy)
+            xe = _solve(prob, mats[0], K, np.stack([-1j * om * n3h, -dIe], axis=-1))
+            xo = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h, -dIo], axis=-1))
+            phi[iw, 3, :nb], phi[iw, 3, nb:] = xe[:, 0], xe[:, 0]
+            phi[iw, 2, :nb], phi[iw, 2, nb:] = xo[:, 0], -xo[:, 0]
+            phi[iw, 4, :nb], phi[iw, 4, nb:] = xo[:, 1], -xo[:, 1]
+            phi[iw, 1, :nb] = xe[:, 1] + xo[:, 2]
+            phi[iw, 1, nb:] = xe[:, 1] - xo[:, 2]
+
+    panels = _full_panels(section, full)
+    yF, zF = panels.midpoints.T
+    ky_all = K_all * s_b
+    phi[:, 0, :] = (-1j * g / w)[:, None] * np.exp(K_all[:, None] * zF + 1j * ky_all[:, None] * yF)
+    pressure = 1j * (w * rho)[:, None, None] * phi
+    gn = panels.generalized_normals() * panels.lengths[:, None]
+    fk = pressure[:, 0, :] @ gn
+    excitation = fk + pressure[:, 1, :] @ gn
+    n2, n3 = panels.normals.T
+    dphiI = phi[:, 0, :] * K_all[:, None] * (n3[None, :] + 1j * s_b * n2[None, :])
+    haskind = fk + rho * np.einsum("wjp,wp->wj", phi[:, 2:5, :] * panels.lengths, dphiI)
+    return ObliqueSolution(
+        omega=w, wavenumber=K_all, heading=b, kx=kx_all, m0=m0_all, pressure=pressure, froude_krylov=fk,
+        excitation=excitation, excitation_haskind=haskind, panels=panels, rho=rho, g=g,
+        options={"formulation": "potential", "irregular_removal": bool(irregular_removal), "n_body_panels": nb,
+                 "n_lid_panels": prob.nl, "mirror": mirror, "n_gauss": N_GAUSS},
+    )
+
+
+def _solve(prob: SectionProblem, mats, K: float, v_body) -> np.ndarray:
+    """(nb, ncol) complex: the body potential of one symmetry class for body
+    normal velocities v_body (nb, ncol) (no gap lid: no incident-potential terms)."""
+    phiI_gap = np.zeros((0, v_body.shape[1]), dtype=complex)
+    A = prob.assemble(mats, K)
+    R = prob.rhs(mats, K, v_body, phiI_gap)
+    return np.linalg.solve(A, R)[: prob.nb]
