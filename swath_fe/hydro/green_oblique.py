@@ -19,9 +19,10 @@ at the source), is
 (Fourier synthesis in y of the source -K0(kx r) and its image, with the
 free-surface condition fixing the amplitude of each component; the residue
 term makes the far field outgoing, G_k ~ -2 pi i (K/m0) exp(K zeta) exp(i m0 |Y|)).
-This is the form given by Ursell (1962), Bolton & Ursell (1973) and, for
-numerical work, Newman (1985), "The evaluation of free-surface Green functions",
-and Kim (1969); at kx = 0 it is the 2D function of :mod:`.green` exactly
+This is the oblique-wave source of Ursell ("Slender oscillating ships at
+zero forward speed", J. Fluid Mech. 14, 496-516) used by Bolton & Ursell
+(1973, "The wave force on an infinitely long circular cylinder in an oblique
+sea", J. Fluid Mech. 57, 241-256); at kx = 0 it is the 2D function of :mod:`.green` exactly
 (K0(kx r1) - K0(kx r) -> ln(r / r1): the additive constants -ln(kx/2) - gamma of
 the two K0 cancel, so no constant is left over in the limit).
 

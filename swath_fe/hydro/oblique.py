@@ -45,7 +45,7 @@ import numpy as np
 from ..validators import frequencies, positive
 from .green_oblique import correction, section_wavenumbers
 from .section import PanelSet, Section
-from .solver import POTENTIALS, Panels, SectionProblem, _full_panels
+from .solver import POTENTIALS, Panels, SectionProblem, section_panels
 
 N_GAUSS = 6  # points per panel for the smooth correction C of the Green function
 _GX, _GW = np.polynomial.legendre.leggauss(N_GAUSS)
@@ -249,7 +249,7 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
             phi[iw, 1, :nb] = xe[:, 1] + xo[:, 2]
             phi[iw, 1, nb:] = xe[:, 1] - xo[:, 2]
 
-    panels = _full_panels(section, full)
+    panels = section_panels(section)
     yF, zF = panels.midpoints.T
     ky_all = K_all * s_b
     phi[:, 0, :] = (-1j * g / w)[:, None] * np.exp(K_all[:, None] * zF + 1j * ky_all[:, None] * yF)

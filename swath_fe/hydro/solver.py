@@ -777,3 +777,9 @@ def _full_panels(section: Section, full: PanelSet) -> Panels:
         body=full.body,
         positive_side=pos,
     )
+
+
+def section_panels(section: Section) -> Panels:
+    """The :class:`Panels` of the whole section (the given panels, then their
+    mirror images for a mirrored section), as every solution of it carries."""
+    return _full_panels(section, section.full_panels())
