@@ -10,7 +10,7 @@ as exp(K z +- i m0 y) with the section-plane wavenumber m0 = sqrt(K^2 - kx^2)
 With the notation of :mod:`.green` (source q = (xi, eta), Y = y - xi,
 zeta = z + eta, r and r1 the distances to the source and its image), the
 Green function of that problem, normalised like the 2D one (it behaves as ln r
-at the source), is
+at the source), is::
 
     G_k = K0(kx r1) - K0(kx r)
           - 2 PV int_0^inf cos(m Y) exp(mu zeta) / (mu - K) dm
@@ -30,7 +30,7 @@ Evaluation: the exact 2D function at the wavenumber m0 carries the logarithmic
 singularities and the closed forms of :mod:`.green` and :mod:`.influence`;
 the rest is a correction C that is smooth on the body (it is continuous, with
 an |w| ln|w| term only at the image point w = zeta + i |Y| = 0 on the free
-surface):
+surface)::
 
     G_k = G_2D(m0) + C,
     C = [K0(kx r1) + ln r1] - [K0(kx r) + ln r]
@@ -38,8 +38,8 @@ surface):
         - 2 pi i rho exp(i m0 |Y|),      rho = (K/m0) exp(K zeta) - exp(m0 zeta).
 
 The integral along the real m axis is moved onto the ray m = t exp(i alpha) of
-the first quadrant (alpha in [pi/8, 3 pi/8], close to the direction of
-steepest descent of exp(m w)): the integrand is analytic between them (the
+the first quadrant (alpha the one of pi/8, pi/4, 3 pi/8 nearest to the
+direction of steepest descent of exp(m w)): the integrand is analytic between them (the
 branch points of mu are at +-i kx, the poles at +-m0), the pole at m0 passed
 on the way gives the i pi residue that is folded into the last term.  On the
 ray the integrand decays exponentially and does not oscillate, and the
