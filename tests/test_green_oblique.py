@@ -42,7 +42,7 @@ def _by_quadrature(y, z, xi, eta, K, kx):
 @pytest.mark.parametrize("kx", [0.4, 1.0, 1.25])
 @pytest.mark.parametrize("pt", POINTS)
 def test_green_oblique_matches_direct_quadrature_of_its_integral_form(pt, kx):
-    # Measured: 3e-12 .. 1.2e-8 (the worst directly below the source, Y = 0,
+    # Measured: up to 1.6e-8 (the worst directly below the source, Y = 0,
     # where the ray lies pi/8 from the pole: the trapezoid's exp(-2 pi (pi/8)/h)).
     G = green_oblique(*pt, K, kx)
     ref = _by_quadrature(*pt, K, kx)

@@ -85,6 +85,8 @@ def test_head_and_following_seas_give_no_sway_or_roll(twin):
         solve_oblique(twin, w, 180.0)
     with pytest.raises(ValueError, match="heading"):
         solve_oblique(twin, w, float("nan"))
+    with pytest.raises(ValueError, match="model"):
+        solve_oblique(twin, w, 45.0, model="slender")
 
 
 @pytest.mark.parametrize("beta", [30.0, 45.0, 60.0, 120.0, 150.0, 300.0])
@@ -101,3 +103,114 @@ def test_haskind_at_every_heading(beta):
         errs.append(np.max(np.abs(o.excitation - o.excitation_haskind) / scale))
     assert errs[1] < 5e-3
     assert errs[0] / errs[1] > 3.0, errs
+
+
+def _reference_module():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("oblique_long_twin", REF / "oblique_long_twin.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _arc_length_on(poly, pts):
+    """(n,) arc length along the polyline (m, 2) of the nearest point to each of pts (n, 2)."""
+    a, b = poly[:-1], poly[1:]
+    d = b - a
+    L = np.hypot(*d.T)
+    s0 = np.concatenate([[0.0], np.cumsum(L)])
+    t = np.clip(np.einsum("nmk,mk->nm", pts[:, None, :] - a[None], d) / L**2, 0.0, 1.0)
+    foot = a[None] + t[..., None] * d[None]
+    k = np.argmin(np.hypot(*(pts[:, None, :] - foot).transpose(2, 0, 1)), axis=1)
+    return s0[k] + t[np.arange(pts.shape[0]), k] * L[k]
+
+
+@pytest.mark.slow
+def test_long_prismatic_twin_against_capytaine_at_mid_length():
+    """The acceptance line of issue 22 point 2: the section exciting forces per
+    metre (incident + diffraction; sway, heave, roll) of the prismatic twin of
+    tests/reference/oblique_long_twin.py (B = 20 m) at 30, 45 and 60 deg, and
+    90 as the control, against Capytaine 3D at mid-length.
+
+    The 3D reference: Richardson in the girth panels of a 480 m body (its
+    estimated panel error <= 0.75 % at lambda / B = 8, <= 2.4 % at 4.25), and
+    a 960 m body at the middle girth level with the same girth correction.
+    Measured |3D - 2D| / |2D| (largest of the three modes):
+
+    * lambda / B = 8, 480 m: 2.4 % (30 deg), 2.0 % (45), 0.7 % (60), 1.4 % (90);
+    * lambda / B = 4.25, 480 m: 8.7, 5.5, 4.1, 5.0 % -- the end effects:
+      the 3D forces change by 11, 5, 4.5 and 3 % from 480 to 960 m;
+    * lambda / B = 4.25, 960 m: 3.4, 2.6, 2.0, 3.6 %.
+
+    So the exact long-cylinder section is within 3 % where the 3D body is
+    long enough for its mid-length to be a long cylinder (lambda / B = 8 on
+    480 m; 45 and 60 deg at 4.25 on 960 m), and at 30 deg and 4.25 the gap
+    closes with the length (8.7 -> 3.4 %).  The strip approximation (model
+    "strip", Salvesen-Tuck-Faltinsen) is 3-17 % off at lambda / B = 8 and
+    8-100 % at 4.25: the exact problem agrees more closely at every oblique
+    heading, as the issue expects of a formulation exact for long cylinders.
+    2D: 160 panels per body (80 -> 160 changes the forces by < 0.3 %).
+    The diffraction pressure on the ring of 3D panels next to x = 0 is
+    compared pointwise with the 2D one along the girth too."""
+    ref = json.loads((REF / "oblique_long_twin.json").read_text())
+    mod = _reference_module()
+    w = np.array(ref["omega"])
+    heads = ref["headings_deg"]
+    lam = ref["lambda_over_B"]
+    assert lam == [8.0, 4.25] and heads == [30.0, 45.0, 60.0, 90.0]
+
+    def cfg(k):
+        c = ref["configs"][k]
+        return np.array(c["force_re"]) + 1j * np.array(c["force_im"])
+
+    f480 = np.array(ref["extrapolated_re"]) + 1j * np.array(ref["extrapolated_im"])
+    f960 = cfg("L960_320x24") + (f480 - cfg("L480_160x24"))  # the girth correction measured on 480 m
+    pt = mod.PrismaticTwin(length=480.0, n_arc=72)
+    sec = Section(mod.wetted_contour(pt), mirror=True, n_panels=160)
+    sols = [solve_oblique(sec, w, b) for b in heads]
+    exact = np.stack([o.excitation for o in sols], axis=1)
+    strip = np.stack([solve_oblique(sec, w, b, model="strip").excitation for b in heads], axis=1)
+
+    def rel(f3, f2):
+        return (np.abs(f3 - f2) / np.abs(f2)).max(axis=-1)  # (omega, heading): the largest mode
+
+    r480, r960, r_strip = rel(f480, exact), rel(f960, exact), rel(f480, strip)
+    r_strip[1] = rel(f960, strip)[1]
+    panel = np.array(ref["panel_error"]).max(axis=-1)
+    length = np.array(ref["length_effect"]).max(axis=-1)
+    for i, lb in enumerate(lam):
+        for j, b in enumerate(heads):
+            print(f"lambda/B {lb:5.2f} beta {b:4.0f}: exact vs 3D 480 m {r480[i, j]:.4f}, 960 m {r960[i, j]:.4f}; "
+                  f"strip {r_strip[i, j]:.4f}; 3D panel error {panel[i, j]:.4f}, 480 -> 960 m {length[i, j]:.4f}")
+    obl = slice(0, 3)
+    # lambda / B = 8: within the beam-sea check's 3 % on the 480 m body.
+    assert np.all(r480[0] < 0.03), r480[0]
+    # lambda / B = 4.25: on the 960 m body within 3 % at 45 and 60 deg and
+    # 3.5 % at 30; closer than on the 480 m body at every oblique heading.
+    assert np.all(r960[1, 1:3] < 0.03) and r960[1, 0] < 0.035, r960[1]
+    assert np.all(r960[1, obl] < 0.5 * r480[1, obl]), (r960[1], r480[1])
+    # The exact long-cylinder problem agrees more closely than the strip approximation.
+    assert np.all(r480[0, obl] < 0.5 * r_strip[0, obl]) and np.all(r960[1, obl] < 0.5 * r_strip[1, obl])
+
+    # The diffraction pressure on the 3D ring next to x = 0 (480 m, 160 x 24)
+    # against the 2D one interpolated along the contour's arc length.
+    ring = ref["configs"]["L480_160x24"]
+    yz = np.array(ring["ring_yz"])
+    p3 = np.array(ring["ring_diffraction_pressure_re"]) + 1j * np.array(ring["ring_diffraction_pressure_im"])
+    poly = mod.wetted_contour(pt)
+    s3 = _arc_length_on(poly, yz)
+    half = sec.panels.n
+    p_rel = np.zeros(p3.shape[:2])
+    for j, o in enumerate(sols):
+        s2 = _arc_length_on(poly, o.panels.midpoints[:half])
+        order = np.argsort(s2)
+        for i in range(w.size):
+            p2 = o.pressure[i, 1, :half][order]
+            p2i = np.interp(s3, s2[order], p2.real) + 1j * np.interp(s3, s2[order], p2.imag)
+            p_rel[i, j] = np.max(np.abs(p3[i, j] - p2i)) / np.max(np.abs(p2))
+    print("diffraction pressure on the mid ring, max |3D - 2D| / max |2D|:", np.round(p_rel, 4).tolist())
+    # Measured: 2.9, 1.9, 1.6, 1.2 % at lambda / B = 8 (30, 45, 60, 90 deg);
+    # 10, 5.3, 5.1, 1.8 % at 4.25, where the 480 m body's end effects are
+    # 4-11 % of the forces (not compared).
+    assert np.all(p_rel[0] < 0.03), p_rel

@@ -66,6 +66,7 @@ class ObliqueSolution:
     heading : float, degrees   (theory.md: toward which the waves travel)
     kx : (n_omega,) float, 1/m   K cos beta, the axial wavenumber
     m0 : (n_omega,) float, 1/m   K |sin beta|, the section-plane wavenumber of the scattered waves
+        (of the exact problem; the "strip" model scatters at K)
     pressure : (n_omega, 5, n_panels) complex, Pa
         i w rho phi at the panel midpoints for the potentials of
         :data:`~.solver.POTENTIALS`: incident and diffraction per unit wave
@@ -163,7 +164,7 @@ MIN_SIN_HEADING = 0.02  # |sin beta| below this (within 1.15 deg of head or foll
 
 
 def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: float = 9.81,
-                  irregular_removal: bool = True) -> ObliqueSolution:
+                  irregular_removal: bool = True, model: str = "exact") -> ObliqueSolution:
     """Incident, diffraction and exciting forces of a section at heading beta.
 
     Parameters
@@ -174,12 +175,19 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     beta : float, degrees
         Wave heading (toward which the waves travel, from +x toward +y); 90
         is the beam sea of :func:`.solver.solve`.  |sin beta| must be at least
-        :data:`MIN_SIN_HEADING`: the exact long-cylinder problem is singular
+        :data:`MIN_SIN_HEADING` (model "exact"): the long-cylinder problem is singular
         at head and following seas (m0 -> 0, the scattered waves' amplitude
         grows as 1 / sin beta; docs/theory/oblique.md).
     rho, g : float
     irregular_removal : bool, default True
         Extinction rows on the interior waterplane, as :func:`.solver.solve`.
+    model : {"exact", "strip"}
+        ``"exact"`` (default): the long-cylinder problem with the oblique
+        Green function.  ``"strip"``: the zero-speed strip approximation of
+        Salvesen, Tuck & Faltinsen (1970): the incident wave's body
+        condition at heading beta, but the 2D Laplace problem with the
+        scattered waves at K (the kx^2 term neglected); for comparison only
+        (docs/theory/oblique.md gives its error on a long twin).
 
     Returns
     -------
@@ -195,11 +203,13 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     w = frequencies(omega)
     rho = positive("rho", rho)
     g = positive("g", g)
+    if model not in ("exact", "strip"):
+        raise ValueError(f"model must be 'exact' or 'strip', got {model!r}")
     b = _heading(beta)
     s_b = 0.0 if b % 180.0 == 0.0 else math.sin(math.radians(b))
     if b % 180.0 == 90.0:
         s_b = 1.0 if b == 90.0 else -1.0
-    if abs(s_b) < MIN_SIN_HEADING:
+    if model == "exact" and abs(s_b) < MIN_SIN_HEADING:
         raise ValueError(f"heading beta = {beta!r} deg is within {math.degrees(math.asin(MIN_SIN_HEADING)):.2f} deg "
                          "of head or following seas, where the long-cylinder problem is singular "
                          "(|sin beta| must be >= MIN_SIN_HEADING)")
@@ -212,11 +222,17 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     n4h = y_h * n3h - z_h * n2h
     K_all = w**2 / g
     kx_all, m0_all = section_wavenumbers(K_all, b)
+    if model == "strip":
+        # The section problem of the strip approximation: 2D Laplace (kx = 0
+        # in the field equation), scattered waves at K; the x phase stays.
+        kx_field, m0_field = np.zeros_like(K_all), K_all
+    else:
+        kx_field, m0_field = kx_all, m0_all
     full = section.full_panels()
     nw, nfull = w.size, full.n
     phi = np.zeros((nw, 5, nfull), dtype=complex)
     for iw in range(nw):
-        om, K, kx, m0 = w[iw], K_all[iw], float(kx_all[iw]), float(m0_all[iw])
+        om, K, kx, m0 = w[iw], K_all[iw], float(kx_field[iw]), float(m0_field[iw])
         mats = prob.influence_batch(np.array([m0]))
         mats = [(S[0], X[0]) for S, X in mats]
         if kx > 0.0:
@@ -263,7 +279,7 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     return ObliqueSolution(
         omega=w, wavenumber=K_all, heading=b, kx=kx_all, m0=m0_all, pressure=pressure, froude_krylov=fk,
         excitation=excitation, excitation_haskind=haskind, panels=panels, rho=rho, g=g,
-        options={"formulation": "potential", "irregular_removal": bool(irregular_removal), "n_body_panels": nb,
+        options={"model": model, "formulation": "potential", "irregular_removal": bool(irregular_removal), "n_body_panels": nb,
                  "n_lid_panels": prob.nl, "mirror": mirror, "n_gauss": N_GAUSS},
     )
 

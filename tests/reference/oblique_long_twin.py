@@ -20,7 +20,9 @@ pressure on the two rings of panels next to x = 0, integrated with the
 normals into the body, (n2, n3, n4 = y n3 - z n2), divided by the slab
 length 2 dx and by sinc(kx dx) (the mean of the incident wave's
 exp(i kx x) over the slab): the section force per metre at x = 0, N/m,
-N/m and N m/m per m of wave amplitude.
+N/m and N m/m per m of wave amplitude.  Also the diffraction pressure
+(Pa per m of wave amplitude) at the centres (y, z) of the port faces of the
+ring 0 < x < dx, taken back to x = 0 by exp(-i kx x_centre).
 
 Levels: (n_x, n_girth) = (160, 12), (160, 24) and (160, 48): panels of
 3 m along x and 1.5, 0.74 and 0.37 m on the girth (the girth is what the
@@ -166,6 +168,10 @@ def run(n_x: int, n_girth: int, omegas, headings, length: float = LENGTH):
     gn = np.column_stack([nrm[:, 1], nrm[:, 2], cen[:, 1] * nrm[:, 2] - cen[:, 2] * nrm[:, 1]]) * area[:, None]
     gn[~ring] = 0.0
     out = np.zeros((len(omegas), len(headings), 3), dtype=complex)
+    # The diffraction pressure on the ring of port faces just aft of x = 0
+    # (0 < x < dx), taken back to x = 0 with the incident wave's x phase.
+    pring = (cen[:, 0] > 0) & (cen[:, 0] < dx) & (cen[:, 1] > 0)
+    p_ring = np.zeros((len(omegas), len(headings), int(pring.sum())), dtype=complex)
     t0 = time.time()
     for i, w in enumerate(omegas):
         K = w * w / G
@@ -178,9 +184,10 @@ def run(n_x: int, n_girth: int, omegas, headings, length: float = LENGTH):
             a = kx * dx
             sinc = math.sin(a) / a if a != 0 else 1.0
             out[i, j] = (p @ gn) / (2 * dx * sinc)
+            p_ring[i, j] = np.asarray(res.pressure)[pring] * np.exp(-1j * kx * cen[pring, 0])
         print(f"  level {n_x} x {n_girth} ({m.nb_faces} faces): omega {w:.4f} done at {time.time() - t0:.0f} s",
               flush=True)
-    return out, int(m.nb_faces)
+    return out, int(m.nb_faces), cen[pring, 1:3], p_ring
 
 
 def main(names):
@@ -192,9 +199,11 @@ def main(names):
     new = {}
     for name in names:
         length, n_x, n_g = CONFIGS[name]
-        f, nf = run(n_x, n_g, omegas, HEADINGS, length)
+        f, nf, yz, pr = run(n_x, n_g, omegas, HEADINGS, length)
         new[name] = {"length": length, "n_x": n_x, "n_girth": n_g, "faces": nf,
-                     "force_re": f.real.tolist(), "force_im": f.imag.tolist()}
+                     "force_re": f.real.tolist(), "force_im": f.imag.tolist(),
+                     "ring_yz": yz.tolist(), "ring_diffraction_pressure_re": pr.real.tolist(),
+                     "ring_diffraction_pressure_im": pr.imag.tolist()}
     # Read the file only now: other configurations may have been written to it
     # by runs in parallel with this one.
     configs = dict(json.loads(path.read_text()).get("configs", {})) if path.exists() else {}
@@ -205,6 +214,8 @@ def main(names):
         "body": {"yc": 8.0, "zc": -5.0, "radius": 2.0, "width": 1.2, "n_arc": 72, "overall_beam": B},
         "rho": RHO, "g": G,
         "lambda_over_B": list(LAM_OVER_B), "omega": omegas.tolist(), "headings_deg": list(HEADINGS),
+        "ring_note": "per configuration: ring_yz (n, 2) face centres, m; ring_diffraction_pressure (omega, "
+                     "heading, n) Pa per m wave amplitude at x = 0",
         "quantity": "section force per metre at x = 0 (incident + diffraction), [sway N/m, heave N/m, roll N m/m] "
                     "per m wave amplitude, normals into the body, roll about the origin; axes "
                     "[omega, heading, mode]",
@@ -252,7 +263,7 @@ if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--probe":
         om = np.sqrt(2 * np.pi * G / (np.array(LAM_OVER_B[:1]) * B))
         t = time.time()
-        f, nf = run(40, 8, om, (90.0,))
+        f, nf, _, _ = run(40, 8, om, (90.0,))
         print(nf, f, time.time() - t)
     else:
         main(sys.argv[1:] or list(CONFIGS))
