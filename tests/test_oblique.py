@@ -148,7 +148,7 @@ def test_long_prismatic_twin_against_capytaine_at_mid_length():
     480 m; 45 and 60 deg at 4.25 on 960 m), and at 30 deg and 4.25 the gap
     closes with the length (8.7 -> 3.4 %).  The strip approximation (model
     "strip", Salvesen-Tuck-Faltinsen) is 3-17 % off at lambda / B = 8 and
-    8-100 % at 4.25: the exact problem agrees more closely at every oblique
+    8-102 % at 4.25: the exact problem agrees more closely at every oblique
     heading, as the issue expects of a formulation exact for long cylinders.
     2D: 160 panels per body (80 -> 160 changes the forces by < 0.3 %).
     The diffraction pressure on the ring of 3D panels next to x = 0 is

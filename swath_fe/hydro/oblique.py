@@ -47,7 +47,7 @@ from .green_oblique import correction, section_wavenumbers
 from .section import PanelSet, Section
 from .solver import POTENTIALS, Panels, SectionProblem, section_panels
 
-N_GAUSS = 6  # points per panel for the smooth correction C of the Green function
+N_GAUSS = 2  # points per panel for the smooth correction C (2 -> 6 changes the forces by < 1.4e-6)
 _GX, _GW = np.polynomial.legendre.leggauss(N_GAUSS)
 
 
