@@ -105,6 +105,19 @@ def test_haskind_at_every_heading(beta):
     assert errs[0] / errs[1] > 3.0, errs
 
 
+@pytest.mark.parametrize("name", ["asymmetric pair", "submerged circle"])
+def test_haskind_unmirrored_and_submerged_sections(name):
+    # The unmirrored path (whole contour, one class) and a closed contour
+    # without a waterline (no lid) at 40 deg.  Measured 30 -> 60 panels:
+    # 3.8e-3 -> 9.1e-4 and 4.0e-4 -> 1.0e-4 of the largest modal force.
+    pts = [rectangle(1.0, 1.5, y0=-2.0), circle(0.8, 2.0, y0=1.5)] if name == "asymmetric pair" else circle(1.0, 2.0)
+    errs = []
+    for n in (30, 60):
+        o = solve_oblique(Section(pts, n_panels=n), np.array([0.8, 1.5, 2.5]), 40.0)
+        errs.append(np.max(np.abs(o.excitation - o.excitation_haskind) / np.abs(o.excitation).max(axis=0)))
+    assert errs[1] < 2e-3 and errs[0] / errs[1] > 3.0, errs
+
+
 def _reference_module():
     import importlib.util
 
@@ -214,3 +227,27 @@ def test_long_prismatic_twin_against_capytaine_at_mid_length():
     # 10, 5.3, 5.1, 1.8 % at 4.25, where the 480 m body's end effects are
     # 4-11 % of the forces (not compared).
     assert np.all(p_rel[0] < 0.03), p_rel
+
+
+def _energy_defect(o):
+    """| |R|^2 + |T|^2 - 1 | per frequency: the scattered waves' energy flux
+    across y balances the incident one's (a fixed body absorbs nothing; the
+    incident, transmitted and reflected waves share the y-wavenumber m0)."""
+    a = o.diffraction_amplitude
+    down, up = (0, 1) if np.sin(np.radians(o.heading)) > 0 else (1, 0)
+    return np.abs(np.abs(a[:, up]) ** 2 + np.abs(1 + a[:, down]) ** 2 - 1)
+
+
+@pytest.mark.parametrize("beta", [30.0, 300.0])
+def test_energy_flux_is_conserved_at_oblique_headings(beta):
+    # Measured (30 -> 60 panels a body): the twin 2.8e-2 -> 7.9e-3 (30 deg),
+    # 3.4e-2 -> 9.4e-3 (300 deg); the asymmetric pair 2.2e-3 -> 5.9e-4.
+    # At 90 deg the amplitudes are the beam-sea solver's (1e-7: Gauss
+    # quadrature of the far-field integrals against its closed form).
+    asym = [rectangle(1.0, 1.5, y0=-2.0), circle(0.8, 2.0, y0=1.5)]
+    for make in (lambda n: Section(circle_strut(), mirror=True, n_panels=n), lambda n: Section(asym, n_panels=n)):
+        e = [_energy_defect(solve_oblique(make(n), W_TWIN, beta)).max() for n in (30, 60)]
+        assert e[1] < 1e-2 and e[0] / e[1] > 3.0, e
+    sec = Section(asym, n_panels=30)
+    ref = solve(sec, W_TWIN, richardson=False)
+    assert np.max(np.abs(solve_oblique(sec, W_TWIN, 90.0).diffraction_amplitude - ref.diffraction_amplitude)) < 1e-6

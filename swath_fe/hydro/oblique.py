@@ -79,6 +79,13 @@ class ObliqueSolution:
         Froude-Krylov plus diffraction, from the diffraction pressure.
     excitation_haskind : (n_omega, 3) complex
         The same from the oblique radiation potentials (Haskind relation).
+    diffraction_amplitude : (n_omega, 2) complex
+        Far-field wave elevation of the diffraction potential per unit wave
+        amplitude toward y -> +inf (index 0) and y -> -inf (index 1):
+        eta_D ~ a exp(+-i m0 y) exp(i kx x) (with the "strip" model the
+        scattered waves have the wavenumber K instead of m0).  For the exact
+        model the energy flux across y is conserved: |R|^2 + |T|^2 = 1 with
+        T = 1 + a (down-wave side) and R = a (up-wave side).
     panels : Panels
     rho, g : float
     options : dict
@@ -93,6 +100,7 @@ class ObliqueSolution:
     froude_krylov: np.ndarray
     excitation: np.ndarray
     excitation_haskind: np.ndarray
+    diffraction_amplitude: np.ndarray
     panels: Panels
     rho: float
     g: float
@@ -231,6 +239,10 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     full = section.full_panels()
     nw, nfull = w.size, full.n
     phi = np.zeros((nw, 5, nfull), dtype=complex)
+    nl = prob.nl
+    lids = PanelSet.concat([PanelSet(prob.src.start[nb:], prob.src.end[nb:], prob.src.body[nb:])] + (
+        [PanelSet(prob.msrc.start[nb:], prob.msrc.end[nb:], prob.msrc.body[nb:])] if mirror else []))
+    sigma = np.zeros((nw, lids.n), dtype=complex)  # the diffraction problem's interior-lid layer
     for iw in range(nw):
         om, K, kx, m0 = w[iw], K_all[iw], float(kx_field[iw]), float(m0_field[iw])
         mats = prob.influence_batch(np.array([m0]))
@@ -252,13 +264,15 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
         if not mirror:
             dI = c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * s_b * n2h)
             V = np.stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h, -dI], axis=-1)
-            x = _solve(prob, mats[0], K, V)
+            x, sg = _solve(prob, mats[0], K, V)
             phi[iw, 2], phi[iw, 3], phi[iw, 4], phi[iw, 1] = x.T
+            sigma[iw] = sg[:, 3]
         else:
             dIe = c * K * ekz * (n3h * cosy - s_b * n2h * siny)
             dIo = c * K * ekz * (1j * n3h * siny + 1j * s_b * n2h * cosy)
-            xe = _solve(prob, mats[0], K, np.stack([-1j * om * n3h, -dIe], axis=-1))
-            xo = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h, -dIo], axis=-1))
+            xe, se = _solve(prob, mats[0], K, np.stack([-1j * om * n3h, -dIe], axis=-1))
+            xo, so = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h, -dIo], axis=-1))
+            sigma[iw, :nl], sigma[iw, nl:] = se[:, 1] + so[:, 2], se[:, 1] - so[:, 2]
             phi[iw, 3, :nb], phi[iw, 3, nb:] = xe[:, 0], xe[:, 0]
             phi[iw, 2, :nb], phi[iw, 2, nb:] = xo[:, 0], -xo[:, 0]
             phi[iw, 4, :nb], phi[iw, 4, nb:] = xo[:, 1], -xo[:, 1]
@@ -276,18 +290,50 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     n2, n3 = panels.normals.T
     dphiI = phi[:, 0, :] * K_all[:, None] * (n3[None, :] + 1j * s_b * n2[None, :])
     haskind = fk + rho * np.einsum("wjp,wp->wj", phi[:, 2:5, :] * panels.lengths, dphiI)
+    amp = _far_field(section.full_panels(), phi[:, 1, :], -dphiI, lids, sigma, w, K_all, m0_field, g)
     return ObliqueSolution(
         omega=w, wavenumber=K_all, heading=b, kx=kx_all, m0=m0_all, pressure=pressure, froude_krylov=fk,
-        excitation=excitation, excitation_haskind=haskind, panels=panels, rho=rho, g=g,
+        excitation=excitation, excitation_haskind=haskind, diffraction_amplitude=amp, panels=panels, rho=rho, g=g,
         options={"model": model, "formulation": "potential", "irregular_removal": bool(irregular_removal), "n_body_panels": nb,
                  "n_lid_panels": prob.nl, "mirror": mirror, "n_gauss": N_GAUSS},
     )
 
 
 def _solve(prob: SectionProblem, mats, K: float, v_body) -> np.ndarray:
-    """(nb, ncol) complex: the body potential of one symmetry class for body
-    normal velocities v_body (nb, ncol) (no gap lid: no incident-potential terms)."""
+    """The body potential (nb, ncol) and the interior-lid layer (nl, ncol) of
+    one symmetry class for body normal velocities v_body (nb, ncol) (no gap
+    lid: no incident-potential terms)."""
     phiI_gap = np.zeros((0, v_body.shape[1]), dtype=complex)
     A = prob.assemble(mats, K)
     R = prob.rhs(mats, K, v_body, phiI_gap)
-    return np.linalg.solve(A, R)[: prob.nb]
+    x = np.linalg.solve(A, R)
+    return x[: prob.nb], x[prob.nb:]
+
+
+def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, w, K, m0, g) -> np.ndarray:
+    """(n_omega, 2) complex: far-field elevation amplitudes toward +y and -y
+    of a potential with body values phi (n_omega, n) and normal derivative v
+    (n_omega, n) on the whole section's panels.
+
+    Green's identity with the far field of the oblique Green function,
+    G ~ -2 pi i (K/m0) exp(K (z + eta)) exp(+-i m0 (y - xi)), gives
+    phi ~ C exp(K z +- i m0 y) with
+    C = -i (K/m0) {sum_j [phi_j (K n_eta -+ i m0 n_xi) - v_j] I_j + sum_l sigma_l I_l},
+    I = int exp(K eta -+ i m0 xi) ds over a body panel j or an interior-lid
+    panel l (the auxiliary layer of the extinction rows, sigma (n_omega,
+    n_lid)); the elevation amplitude is i w C / g.
+    """
+    out = np.empty((w.size, 2), dtype=complex)
+    for k, sgn in enumerate((1.0, -1.0)):
+        def integral(ps):
+            q, wq = _gauss_points(ps, ps.n)
+            E = np.exp(K[:, None, None] * q[None, :, :, 1] - 1j * sgn * m0[:, None, None] * q[None, :, :, 0])
+            return np.einsum("wng,ng->wn", E, wq)
+
+        nrm = full.normals
+        fac = K[:, None] * nrm[None, :, 1] - 1j * sgn * m0[:, None] * nrm[None, :, 0]
+        S = np.sum((phi * fac - v) * integral(full), axis=1)
+        if lids.n:
+            S = S + np.sum(sigma * integral(lids), axis=1)
+        out[:, k] = 1j * w * (-1j * (K / m0) * S) / g
+    return out
