@@ -55,6 +55,28 @@ def test_beam_sea_equals_the_2d_solver_to_round_off(twin, removal):
         assert np.allclose(ob.x_phase([0.0, 50.0]), 1.0)
 
 
+def test_beam_sea_richardson_equals_the_2d_solver_to_round_off():
+    # The extrapolated solution (two levels, as the strip stations use it)
+    # through the same functions: values, consistent pressures and error
+    # estimates equal solve(..., error_levels=2) at 90 deg.
+    sec = Section(circle_strut(), mirror=True)  # the nested default panelling
+    ref = solve(sec, W_TWIN, error_levels=2)
+    ob = solve_oblique(sec, W_TWIN, 90.0, richardson=True)
+    for name in ("excitation", "excitation_haskind", "froude_krylov", "diffraction_amplitude"):
+        a, b = getattr(ob, name), getattr(ref, name)
+        assert np.max(np.abs(a - b)) <= 1e-12 * np.abs(b).max(), name
+        assert np.max(np.abs(ob.error[name] - ref.error[name])) <= 1e-12 * np.abs(b).max(), name
+    assert np.max(np.abs(ob.pressure[:, :2] - ref.pressure[:, :2])) <= 1e-12 * np.abs(ref.pressure).max()
+    assert np.array_equal(ob.richardson_weight, ref.richardson_weight)
+    # At an oblique heading the extrapolation moves the fine level by its
+    # O(h^2) difference only (measured 6.2e-3 of the largest modal force at
+    # the default 100 panels a body), and the estimate covers it.
+    o45 = solve_oblique(sec, W_TWIN, 45.0, richardson=True)
+    fine = o45.levels[1].excitation
+    assert np.all(np.abs(o45.excitation - fine) <= o45.error["excitation"] * (1 + 1e-9))
+    assert np.max(np.abs(o45.excitation - fine) / np.abs(fine).max(axis=0)) < 1e-2
+
+
 def test_mirror_and_reverse_headings_of_a_symmetric_section():
     # A half circle, not mirrored (the full contour): y -> -y takes beta to
     # -beta (sway and roll change sign, heave does not); beta and 180 - beta

@@ -32,13 +32,13 @@ potentials returned here are those of the same oblique problem (a section
 oscillating with the x phase exp(i kx x)), which the Haskind relation needs.
 
 May import numpy, the ground floor and the hydro modules section, solver,
-green_oblique and influence.
+green_oblique, influence and richardson.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -89,6 +89,15 @@ class ObliqueSolution:
     panels : Panels
     rho, g : float
     options : dict
+    error : dict of str to float array
+        For ``richardson=True``: the estimated absolute error of each
+        extrapolated quantity (``excitation``, ``excitation_haskind``,
+        ``froude_krylov``, ``diffraction_amplitude``), as
+        :func:`.richardson.extrapolate` gives them; empty for one level.
+    levels : tuple
+        ``(coarse, fine)`` single-level solutions behind an extrapolated one.
+    richardson_weight : (n_omega,) float or None
+        :func:`.richardson.blend_weight` of the two levels.
     """
 
     omega: np.ndarray
@@ -105,6 +114,9 @@ class ObliqueSolution:
     rho: float
     g: float
     options: dict
+    error: dict = field(default_factory=dict)
+    levels: tuple = ()
+    richardson_weight: np.ndarray | None = None
 
     def x_phase(self, x) -> np.ndarray:
         """(n_omega, n_x) complex: exp(i K x cos beta) at stations x (m), the
@@ -171,8 +183,12 @@ def _heading(beta) -> float:
 MIN_SIN_HEADING = 0.02  # |sin beta| below this (within 1.15 deg of head or following seas) is refused
 
 
+EXTRAPOLATED = ("excitation", "excitation_haskind", "froude_krylov", "diffraction_amplitude")
+
+
 def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: float = 9.81,
-                  irregular_removal: bool = True, model: str = "exact") -> ObliqueSolution:
+                  irregular_removal: bool = True, model: str = "exact",
+                  richardson: bool = False) -> ObliqueSolution:
     """Incident, diffraction and exciting forces of a section at heading beta.
 
     Parameters
@@ -196,6 +212,12 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
         condition at heading beta, but the 2D Laplace problem with the
         scattered waves at K (the kx^2 term neglected); for comparison only
         (docs/theory/oblique.md gives its error on a long twin).
+    richardson : bool, default False
+        Also solve ``section.coarsened(2)`` and return the Richardson
+        extrapolation of the integrated quantities (:data:`EXTRAPOLATED`),
+        the consistent panel pressures and the error estimates, exactly as
+        :func:`.solver.solve` with ``error_levels=2`` does (so that at
+        90 deg the two agree to round-off).
 
     Returns
     -------
@@ -221,6 +243,11 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
         raise ValueError(f"heading beta = {beta!r} deg is within {math.degrees(math.asin(MIN_SIN_HEADING)):.2f} deg "
                          "of head or following seas, where the long-cylinder problem is singular "
                          "(|sin beta| must be >= MIN_SIN_HEADING)")
+    if richardson:
+        kw = dict(rho=rho, g=g, irregular_removal=irregular_removal, model=model, richardson=False)
+        coarse = solve_oblique(section.coarsened(2), w, b, **kw)
+        fine = solve_oblique(section, w, b, **kw)
+        return _extrapolate(coarse, fine)
     prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=0.0, formulation="potential")
     nb = prob.nb
     mirror = prob.mirror
@@ -326,9 +353,7 @@ def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, w, K, m0, g) -> np
     out = np.empty((w.size, 2), dtype=complex)
     for k, sgn in enumerate((1.0, -1.0)):
         def integral(ps):
-            q, wq = _gauss_points(ps, ps.n)
-            E = np.exp(K[:, None, None] * q[None, :, :, 1] - 1j * sgn * m0[:, None, None] * q[None, :, :, 0])
-            return np.einsum("wng,ng->wn", E, wq)
+            return _exp_integral(ps, K, -sgn * m0)
 
         nrm = full.normals
         fac = K[:, None] * nrm[None, :, 1] - 1j * sgn * m0[:, None] * nrm[None, :, 0]
@@ -337,3 +362,35 @@ def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, w, K, m0, g) -> np
             S = S + np.sum(sigma * integral(lids), axis=1)
         out[:, k] = 1j * w * (-1j * (K / m0) * S) / g
     return out
+
+
+def _exp_integral(ps: PanelSet, K, ky) -> np.ndarray:
+    """(n_omega, n) complex: int exp(K eta + i ky xi) ds over each straight
+    panel, exactly (the exponent is linear along the panel), for (n_omega,)
+    arrays K and ky."""
+    K = np.asarray(K, dtype=float)[:, None]
+    ky = np.asarray(ky, dtype=float)[:, None]
+    a = K * ps.start[:, 1] + 1j * ky * ps.start[:, 0]
+    d = K * (ps.end[:, 1] - ps.start[:, 1]) + 1j * ky * (ps.end[:, 0] - ps.start[:, 0])
+    L = ps.lengths
+    ea = np.exp(a)
+    small = np.abs(d) < 1e-8
+    with np.errstate(divide="ignore", invalid="ignore"):
+        val = ea * np.expm1(d) * L / d
+    return np.where(small, L * ea * (1 + 0.5 * d), val)
+
+
+def _extrapolate(coarse: ObliqueSolution, fine: ObliqueSolution) -> ObliqueSolution:
+    """The two levels' Richardson extrapolation, by the functions (and so the
+    order, blending and pressure correction) of :func:`.richardson.extrapolate`."""
+    from .richardson import ORDER, blend_weight, combine, consistent_pressure
+
+    wgt = blend_weight(coarse, fine)
+    vals, errs = {}, {}
+    for name in EXTRAPOLATED:
+        vals[name], errs[name] = combine(getattr(fine, name), getattr(coarse, name), wgt, ORDER)
+    vals["pressure"] = consistent_pressure(coarse, fine, wgt, ORDER)
+    opts = dict(fine.options)
+    opts["richardson"] = {"order": ORDER, "coarse_body_panels": int(coarse.options["n_body_panels"]),
+                          "fine_body_panels": int(fine.options["n_body_panels"])}
+    return replace(fine, **vals, error=errs, levels=(coarse, fine), richardson_weight=wgt, options=opts)
