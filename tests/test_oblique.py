@@ -55,6 +55,24 @@ def test_beam_sea_equals_the_2d_solver_to_round_off(twin, removal):
         assert np.allclose(ob.x_phase([0.0, 50.0]), 1.0)
 
 
+def test_beam_sea_with_gap_damping_equals_the_2d_solver_to_round_off(twin):
+    # The dissipative gap lid (theory: solve's gap_damping) through the same
+    # rows, with the incident potential's even and odd parts at the gap points.
+    ref = solve(twin, W_TWIN, richardson=False, gap_damping=0.05)
+    ob = solve_oblique(twin, W_TWIN, 90.0, gap_damping=0.05)
+    assert np.max(np.abs(ob.pressure[:, :2] - ref.pressure[:, :2])) <= 1e-12 * np.abs(ref.pressure).max()
+    assert np.max(np.abs(ob.diffraction_amplitude - ref.diffraction_amplitude)) <= 1e-12
+    # Oblique: the lid takes energy out of the waves: |R|^2 + |T|^2 falls
+    # below its undamped value (measured 1.0015, 1.023, 0.9998 undamped, 0.947,
+    # 0.644, 0.908 with eps = 0.05, 0.894, 0.520, 0.723 with 0.2).
+    flux = [1 - _energy_defect(solve_oblique(twin, W_TWIN, 45.0, gap_damping=e), signed=True)
+            for e in (0.0, 0.05, 0.2)]
+    assert ob.options["n_gap_panels"] > 0
+    assert np.all(flux[1] < flux[0] - 0.03) and np.all(flux[2] < flux[1]), flux
+    with pytest.raises(ValueError, match="gap_damping"):
+        solve_oblique(twin, W_TWIN, 45.0, gap_damping=-1.0)
+
+
 def test_beam_sea_richardson_equals_the_2d_solver_to_round_off():
     # The extrapolated solution (two levels, as the strip stations use it)
     # through the same functions: values, consistent pressures and error
@@ -251,13 +269,15 @@ def test_long_prismatic_twin_against_capytaine_at_mid_length():
     assert np.all(p_rel[0] < 0.03), p_rel
 
 
-def _energy_defect(o):
-    """| |R|^2 + |T|^2 - 1 | per frequency: the scattered waves' energy flux
-    across y balances the incident one's (a fixed body absorbs nothing; the
-    incident, transmitted and reflected waves share the y-wavenumber m0)."""
+def _energy_defect(o, signed=False):
+    """| |R|^2 + |T|^2 - 1 | per frequency (``signed``: 1 - |R|^2 - |T|^2): the
+    scattered waves' energy flux across y balances the incident one's (a
+    fixed body absorbs nothing; the incident, transmitted and reflected waves
+    share the y-wavenumber m0)."""
     a = o.diffraction_amplitude
     down, up = (0, 1) if np.sin(np.radians(o.heading)) > 0 else (1, 0)
-    return np.abs(np.abs(a[:, up]) ** 2 + np.abs(1 + a[:, down]) ** 2 - 1)
+    d = np.abs(a[:, up]) ** 2 + np.abs(1 + a[:, down]) ** 2 - 1
+    return -d if signed else np.abs(d)
 
 
 @pytest.mark.parametrize("beta", [30.0, 300.0])

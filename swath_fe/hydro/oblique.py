@@ -187,7 +187,7 @@ EXTRAPOLATED = ("excitation", "excitation_haskind", "froude_krylov", "diffractio
 
 
 def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: float = 9.81,
-                  irregular_removal: bool = True, model: str = "exact",
+                  irregular_removal: bool = True, gap_damping: float = 0.0, model: str = "exact",
                   richardson: bool = False) -> ObliqueSolution:
     """Incident, diffraction and exciting forces of a section at heading beta.
 
@@ -205,6 +205,10 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     rho, g : float
     irregular_removal : bool, default True
         Extinction rows on the interior waterplane, as :func:`.solver.solve`.
+    gap_damping : float, default 0
+        The dissipative lid between surface-piercing hulls of
+        :func:`.solver.solve` (phi_z = K (1 + i eps) phi on the total
+        potential), with the oblique incident wave's section part.
     model : {"exact", "strip"}
         ``"exact"`` (default): the long-cylinder problem with the oblique
         Green function.  ``"strip"``: the zero-speed strip approximation of
@@ -236,6 +240,12 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     if model not in ("exact", "strip"):
         raise ValueError(f"model must be 'exact' or 'strip', got {model!r}")
     b = _heading(beta)
+    try:
+        eps = float(gap_damping)
+    except (TypeError, ValueError):
+        raise ValueError(f"gap_damping must be a number >= 0, got {gap_damping!r}") from None
+    if not (math.isfinite(eps) and eps >= 0):
+        raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
     s_b = 0.0 if b % 180.0 == 0.0 else math.sin(math.radians(b))
     if b % 180.0 == 90.0:
         s_b = 1.0 if b == 90.0 else -1.0
@@ -244,11 +254,11 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
                          "of head or following seas, where the long-cylinder problem is singular "
                          "(|sin beta| must be >= MIN_SIN_HEADING)")
     if richardson:
-        kw = dict(rho=rho, g=g, irregular_removal=irregular_removal, model=model, richardson=False)
+        kw = dict(rho=rho, g=g, irregular_removal=irregular_removal, gap_damping=eps, model=model, richardson=False)
         coarse = solve_oblique(section.coarsened(2), w, b, **kw)
         fine = solve_oblique(section, w, b, **kw)
         return _extrapolate(coarse, fine)
-    prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=0.0, formulation="potential")
+    prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation="potential")
     nb = prob.nb
     mirror = prob.mirror
     body = prob.body
@@ -266,10 +276,18 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     full = section.full_panels()
     nw, nfull = w.size, full.n
     phi = np.zeros((nw, 5, nfull), dtype=complex)
-    nl = prob.nl
-    lids = PanelSet.concat([PanelSet(prob.src.start[nb:], prob.src.end[nb:], prob.src.body[nb:])] + (
-        [PanelSet(prob.msrc.start[nb:], prob.msrc.end[nb:], prob.msrc.body[nb:])] if mirror else []))
-    sigma = np.zeros((nw, lids.n), dtype=complex)  # the diffraction problem's interior-lid layer
+    nl, ng = prob.nl, prob.ng
+
+    def part(a, b_):  # panels a:b_ of the unknowns' panel set, then their images
+        sets = [PanelSet(ps.start[a:b_], ps.end[a:b_], ps.body[a:b_]) for ps in ([prob.src, prob.msrc] if mirror
+                                                                                 else [prob.src])]
+        return PanelSet.concat(sets)
+
+    gaps, lids = part(nb, nb + ng), part(nb + ng, nb + ng + nl)
+    # The diffraction problem's potential on the gap lid and its interior-lid layer.
+    phi_gap = np.zeros((nw, gaps.n), dtype=complex)
+    sigma = np.zeros((nw, lids.n), dtype=complex)
+    yg = prob.field[prob.gap_rows, 0] if ng else np.zeros(0)
     for iw in range(nw):
         om, K, kx, m0 = w[iw], K_all[iw], float(kx_field[iw]), float(m0_field[iw])
         mats = prob.influence_batch(np.array([m0]))
@@ -286,20 +304,26 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
         ekz = np.exp(K * z_h)
         ky = K * s_b
         cosy, siny = np.cos(ky * y_h), np.sin(ky * y_h)
+        # The incident potential at the gap points (z = 0), even and odd parts.
+        gI_e, gI_o = c * np.cos(ky * yg), c * 1j * np.sin(ky * yg)
+        zg = np.zeros_like(gI_e)
         # Body condition of the diffraction potential: -d phi_I / dn, with
         # d/dn exp(K z + i ky y) = K (n3 + i sin(beta) n2) exp(...).
         if not mirror:
             dI = c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * s_b * n2h)
             V = np.stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h, -dI], axis=-1)
-            x, sg = _solve(prob, mats[0], K, V)
+            x, xg, sg = _solve(prob, mats[0], K, V, np.stack([zg, zg, zg, gI_e + gI_o], axis=-1))
             phi[iw, 2], phi[iw, 3], phi[iw, 4], phi[iw, 1] = x.T
-            sigma[iw] = sg[:, 3]
+            phi_gap[iw], sigma[iw] = xg[:, 3], sg[:, 3]
         else:
             dIe = c * K * ekz * (n3h * cosy - s_b * n2h * siny)
             dIo = c * K * ekz * (1j * n3h * siny + 1j * s_b * n2h * cosy)
-            xe, se = _solve(prob, mats[0], K, np.stack([-1j * om * n3h, -dIe], axis=-1))
-            xo, so = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h, -dIo], axis=-1))
+            xe, ge, se = _solve(prob, mats[0], K, np.stack([-1j * om * n3h, -dIe], axis=-1),
+                                np.stack([zg, gI_e], axis=-1))
+            xo, go, so = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h, -dIo], axis=-1),
+                                np.stack([zg, zg, gI_o], axis=-1))
             sigma[iw, :nl], sigma[iw, nl:] = se[:, 1] + so[:, 2], se[:, 1] - so[:, 2]
+            phi_gap[iw, :ng], phi_gap[iw, ng:] = ge[:, 1] + go[:, 2], ge[:, 1] - go[:, 2]
             phi[iw, 3, :nb], phi[iw, 3, nb:] = xe[:, 0], xe[:, 0]
             phi[iw, 2, :nb], phi[iw, 2, nb:] = xo[:, 0], -xo[:, 0]
             phi[iw, 4, :nb], phi[iw, 4, nb:] = xo[:, 1], -xo[:, 1]
@@ -317,27 +341,32 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     n2, n3 = panels.normals.T
     dphiI = phi[:, 0, :] * K_all[:, None] * (n3[None, :] + 1j * s_b * n2[None, :])
     haskind = fk + rho * np.einsum("wjp,wp->wj", phi[:, 2:5, :] * panels.lengths, dphiI)
-    amp = _far_field(section.full_panels(), phi[:, 1, :], -dphiI, lids, sigma, w, K_all, m0_field, g)
+    # The incident potential at the whole gap lid's points (z = 0).
+    phiI_gaps = (-1j * g / w)[:, None] * np.exp(1j * ky_all[:, None] * gaps.midpoints[None, :, 0])
+    amp = _far_field(section.full_panels(), phi[:, 1, :], -dphiI, lids, sigma, gaps, eps * (phi_gap + phiI_gaps),
+                     w, K_all, m0_field, g)
     return ObliqueSolution(
         omega=w, wavenumber=K_all, heading=b, kx=kx_all, m0=m0_all, pressure=pressure, froude_krylov=fk,
         excitation=excitation, excitation_haskind=haskind, diffraction_amplitude=amp, panels=panels, rho=rho, g=g,
-        options={"model": model, "formulation": "potential", "irregular_removal": bool(irregular_removal), "n_body_panels": nb,
+        options={"model": model, "formulation": "potential", "irregular_removal": bool(irregular_removal),
+                 "gap_damping": eps, "n_gap_panels": ng, "n_body_panels": nb,
                  "n_lid_panels": prob.nl, "mirror": mirror, "n_gauss": N_GAUSS},
     )
 
 
-def _solve(prob: SectionProblem, mats, K: float, v_body) -> np.ndarray:
-    """The body potential (nb, ncol) and the interior-lid layer (nl, ncol) of
-    one symmetry class for body normal velocities v_body (nb, ncol) (no gap
-    lid: no incident-potential terms)."""
-    phiI_gap = np.zeros((0, v_body.shape[1]), dtype=complex)
+def _solve(prob: SectionProblem, mats, K: float, v_body, phiI_gap):
+    """The body potential (nb, ncol), the gap-lid potential (ng, ncol) and the
+    interior-lid layer (nl, ncol) of one symmetry class, for body normal
+    velocities v_body (nb, ncol) and incident potentials phiI_gap (ng, ncol)
+    at the gap points."""
     A = prob.assemble(mats, K)
     R = prob.rhs(mats, K, v_body, phiI_gap)
     x = np.linalg.solve(A, R)
-    return x[: prob.nb], x[prob.nb:]
+    nb, ng = prob.nb, prob.ng
+    return x[:nb], x[nb:nb + ng], x[nb + ng:]
 
 
-def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, w, K, m0, g) -> np.ndarray:
+def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, gaps: PanelSet, gap_term, w, K, m0, g) -> np.ndarray:
     """(n_omega, 2) complex: far-field elevation amplitudes toward +y and -y
     of a potential with body values phi (n_omega, n) and normal derivative v
     (n_omega, n) on the whole section's panels.
@@ -345,10 +374,12 @@ def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, w, K, m0, g) -> np
     Green's identity with the far field of the oblique Green function,
     G ~ -2 pi i (K/m0) exp(K (z + eta)) exp(+-i m0 (y - xi)), gives
     phi ~ C exp(K z +- i m0 y) with
-    C = -i (K/m0) {sum_j [phi_j (K n_eta -+ i m0 n_xi) - v_j] I_j + sum_l sigma_l I_l},
-    I = int exp(K eta -+ i m0 xi) ds over a body panel j or an interior-lid
+    C = (K/m0) {-i sum_j [phi_j (K n_eta -+ i m0 n_xi) - v_j] I_j - i sum_l sigma_l I_l
+                - K sum_g gap_term_g I_g},
+    I = int exp(K eta -+ i m0 xi) ds over a body panel j, an interior-lid
     panel l (the auxiliary layer of the extinction rows, sigma (n_omega,
-    n_lid)); the elevation amplitude is i w C / g.
+    n_lid)) or a gap-lid panel g (gap_term = eps (phi + phi_I) there, the
+    damping lid's source); the elevation amplitude is i w C / g.
     """
     out = np.empty((w.size, 2), dtype=complex)
     for k, sgn in enumerate((1.0, -1.0)):
@@ -357,10 +388,12 @@ def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, w, K, m0, g) -> np
 
         nrm = full.normals
         fac = K[:, None] * nrm[None, :, 1] - 1j * sgn * m0[:, None] * nrm[None, :, 0]
-        S = np.sum((phi * fac - v) * integral(full), axis=1)
+        C = -1j * np.sum((phi * fac - v) * integral(full), axis=1)
         if lids.n:
-            S = S + np.sum(sigma * integral(lids), axis=1)
-        out[:, k] = 1j * w * (-1j * (K / m0) * S) / g
+            C = C - 1j * np.sum(sigma * integral(lids), axis=1)
+        if gaps.n:
+            C = C - K * np.sum(gap_term * integral(gaps), axis=1)
+        out[:, k] = 1j * w * (K / m0) * C / g
     return out
 
 
