@@ -1,0 +1,429 @@
+"""The section's incident and diffraction problems in oblique waves at zero speed.
+
+A long cylinder of constant section in waves of heading beta (theory.md
+section 1: the direction the waves travel toward, from +x toward +y) has the
+incident potential
+
+    phi_I = -i (g / w) exp(K z + i K y sin beta) exp(i kx x),   kx = K cos beta,
+
+and, the body being uniform in x, a diffraction potential of the same x
+phase, phi_D = phi_d(y, z) exp(i kx x).  The section part solves the exact
+two-dimensional problem of the long cylinder (docs/theory/oblique.md):
+phi_yy + phi_zz = kx^2 phi, phi_z = K phi on z = 0, outgoing waves
+exp(K z +- i m0 y) with m0 = K |sin beta|, and d phi_d/dn = -d phi_I/dn on the
+section contour.  It is solved with the panels, the potential formulation
+(Green's identity), the interior-lid extinction rows and the twin-hull
+symmetry of :mod:`.solver`, with the oblique-wave Green function of
+:mod:`.green_oblique` in place of the 2D one.  At beta = 90 degrees kx = 0 and
+the Green function, the panels, the matrices and the linear systems are those
+of :func:`.solver.solve` (the correction is skipped, not evaluated), so the
+result equals the beam-sea one to round-off.
+
+Symmetry: G_k depends on |y - xi|, so a mirrored (twin) section is still solved
+on one demihull as an even and an odd problem.  The incident wave is not
+symmetric about y = 0 at any heading: its body condition is split into the
+even part (cos(K y sin beta)) and the odd part (i sin(K y sin beta)), each
+solved in its class, and the diffraction potential on the image demihull is
+even part minus odd part.  Heave radiation is even, sway and roll odd.
+
+The radiation problems of strip theory do not depend on the heading (they
+are the 2D problems of :func:`.solver.solve`, kx = 0); the radiation
+potentials returned here are those of the same oblique problem (a section
+oscillating with the x phase exp(i kx x)), which the Haskind relation needs.
+
+May import numpy, the ground floor and the hydro modules section, solver,
+green_oblique, influence and richardson.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..validators import frequencies, positive
+from .green_oblique import correction, section_wavenumbers
+from .section import PanelSet, Section
+from .solver import POTENTIALS, Panels, SectionProblem, section_panels
+
+N_GAUSS = 2  # points per panel for the smooth correction C (2 -> 6 changes the forces by < 1.4e-6)
+_GX, _GW = np.polynomial.legendre.leggauss(N_GAUSS)
+
+
+@dataclass(frozen=True)
+class ObliqueSolution:
+    """One section in waves of one heading: per unit length and unit wave amplitude.
+
+    Every complex amplitude is the section value at x = 0; at station x it is
+    multiplied by :meth:`x_phase` (the incident wave's exp(i K x cos beta)).
+    Modes (sway, heave, roll) about the origin (centreplane, calm waterline).
+
+    Attributes
+    ----------
+    omega : (n_omega,) float, rad/s
+    wavenumber : (n_omega,) float, 1/m   K = w^2 / g
+    heading : float, degrees   (theory.md: toward which the waves travel)
+    kx : (n_omega,) float, 1/m   K cos beta, the axial wavenumber
+    m0 : (n_omega,) float, 1/m   K |sin beta|, the section-plane wavenumber of the scattered waves
+        (of the exact problem; the "strip" model scatters at K)
+    pressure : (n_omega, 5, n_panels) complex, Pa
+        i w rho phi at the panel midpoints for the potentials of
+        :data:`~.solver.POTENTIALS`: incident and diffraction per unit wave
+        amplitude; sway, heave and roll per unit motion amplitude (m, m, rad)
+        of the oblique radiation problems (motion with the x phase exp(i kx x);
+        for the Haskind relation, not the heading-independent radiation of
+        strip theory).
+    froude_krylov : (n_omega, 3) complex, N/m, N/m, N m/m per m of wave amplitude
+    excitation : (n_omega, 3) complex
+        Froude-Krylov plus diffraction, from the diffraction pressure.
+    excitation_haskind : (n_omega, 3) complex
+        The same from the oblique radiation potentials (Haskind relation).
+    diffraction_amplitude : (n_omega, 2) complex
+        Far-field wave elevation of the diffraction potential per unit wave
+        amplitude toward y -> +inf (index 0) and y -> -inf (index 1):
+        eta_D ~ a exp(+-i m0 y) exp(i kx x) (with the "strip" model the
+        scattered waves have the wavenumber K instead of m0).  For the exact
+        model the energy flux across y is conserved: |R|^2 + |T|^2 = 1 with
+        T = 1 + a (down-wave side) and R = a (up-wave side).
+    panels : Panels
+    rho, g : float
+    options : dict
+    error : dict of str to float array
+        For ``richardson=True``: the estimated absolute error of each
+        extrapolated quantity (``excitation``, ``excitation_haskind``,
+        ``froude_krylov``, ``diffraction_amplitude``), as
+        :func:`.richardson.extrapolate` gives them; empty for one level.
+    levels : tuple
+        ``(coarse, fine)`` single-level solutions behind an extrapolated one.
+    richardson_weight : (n_omega,) float or None
+        :func:`.richardson.blend_weight` of the two levels.
+    """
+
+    omega: np.ndarray
+    wavenumber: np.ndarray
+    heading: float
+    kx: np.ndarray
+    m0: np.ndarray
+    pressure: np.ndarray
+    froude_krylov: np.ndarray
+    excitation: np.ndarray
+    excitation_haskind: np.ndarray
+    diffraction_amplitude: np.ndarray
+    panels: Panels
+    rho: float
+    g: float
+    options: dict
+    error: dict = field(default_factory=dict)
+    levels: tuple = ()
+    richardson_weight: np.ndarray | None = None
+
+    def x_phase(self, x) -> np.ndarray:
+        """(n_omega, n_x) complex: exp(i K x cos beta) at stations x (m), the
+        factor that takes every amplitude of this solution from x = 0 to x."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        c = 0.0 if self.heading % 180.0 == 90.0 else math.cos(math.radians(self.heading))
+        return np.exp(1j * (self.wavenumber * c)[:, None] * x[None, :])
+
+    def force(self, which, mask=None) -> np.ndarray:
+        """(n_omega, 3) complex: integral of one potential's pressure times
+        (n2, n3, n4) dl over the panels (all, or ``mask``), N/m, N/m, N m/m."""
+        k = POTENTIALS.index(which) if isinstance(which, str) else int(which)
+        gn = self.panels.generalized_normals() * self.panels.lengths[:, None]
+        if mask is not None:
+            gn = gn * np.asarray(mask, dtype=float)[:, None]
+        return self.pressure[:, k, :] @ gn
+
+
+def _gauss_points(ps: PanelSet, n: int):
+    """(n, N_GAUSS, 2) chord points and (n, N_GAUSS) weights (m) of each panel."""
+    a, b = ps.start[:n], ps.end[:n]
+    t = 0.5 * (1.0 + _GX)
+    q = a[:, None, :] + t[None, :, None] * (b - a)[:, None, :]
+    w = 0.5 * _GW[None, :] * ps.lengths[:n, None]
+    return q, w
+
+
+def _correction_matrices(field, src: PanelSet, nb: int, K: float, kx: float, m0: float):
+    """Panel integrals of the correction C = G_k - G_2D(m0).
+
+    Returns
+    -------
+    S : (m, n) complex, m   int C ds over each source panel
+    Kd : (m, nb) complex    int dC/dn_q ds over the first nb (body) panels,
+                            n_q the panel normal (into the body), as in
+                            :class:`.influence.WaveInfluence`
+    """
+    m = field.shape[0]
+    n = src.n
+    q, w = _gauss_points(src, n)
+    P = np.broadcast_to(field[:, None, None, :], (m, n, N_GAUSS, 2))
+    Q = np.broadcast_to(q[None], (m, n, N_GAUSS, 2))
+    C, Cy, _, Ceta = correction(P[..., 0], P[..., 1], Q[..., 0], Q[..., 1], K, kx, m0)
+    shape = (m, n, N_GAUSS)
+    C, Cy, Ceta = C.reshape(shape), Cy.reshape(shape), Ceta.reshape(shape)
+    S = np.einsum("mng,ng->mn", C, w)
+    nrm = src.normals[:nb]
+    # d/dn_q = n_xi d/dxi + n_eta d/deta, and dC/dxi = -dC/dy.
+    dn = -Cy[:, :nb] * nrm[None, :, None, 0] + Ceta[:, :nb] * nrm[None, :, None, 1]
+    Kd = np.einsum("mng,ng->mn", dn, w[:nb])
+    return S, Kd
+
+
+def _heading(beta) -> float:
+    try:
+        b = float(beta)
+    except (TypeError, ValueError):
+        raise ValueError(f"heading beta must be a number of degrees, got {beta!r}") from None
+    if not math.isfinite(b):
+        raise ValueError(f"heading beta must be finite, got {beta!r}")
+    return b % 360.0
+
+
+MIN_SIN_HEADING = 0.02  # |sin beta| below this (within 1.15 deg of head or following seas) is refused
+
+
+EXTRAPOLATED = ("excitation", "excitation_haskind", "froude_krylov", "diffraction_amplitude")
+
+
+def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: float = 9.81,
+                  irregular_removal: bool = True, gap_damping: float = 0.0, model: str = "exact",
+                  richardson: bool = False) -> ObliqueSolution:
+    """Incident, diffraction and exciting forces of a section at heading beta.
+
+    Parameters
+    ----------
+    section : Section
+        Any section :func:`.solver.solve` takes (mirrored twin hulls included).
+    omega : float or (n_omega,) array_like, rad/s
+    beta : float, degrees
+        Wave heading (toward which the waves travel, from +x toward +y); 90
+        is the beam sea of :func:`.solver.solve`.  |sin beta| must be at least
+        :data:`MIN_SIN_HEADING` (model "exact"): the long-cylinder problem is singular
+        at head and following seas (m0 -> 0, the scattered waves' amplitude
+        grows as 1 / sin beta; docs/theory/oblique.md).
+    rho, g : float
+    irregular_removal : bool, default True
+        Extinction rows on the interior waterplane, as :func:`.solver.solve`.
+    gap_damping : float, default 0
+        The dissipative lid between surface-piercing hulls of
+        :func:`.solver.solve` (phi_z = K (1 + i eps) phi on the total
+        potential), with the oblique incident wave's section part.
+    model : {"exact", "strip"}
+        ``"exact"`` (default): the long-cylinder problem with the oblique
+        Green function.  ``"strip"``: the zero-speed strip approximation of
+        Salvesen, Tuck & Faltinsen (1970): the incident wave's body
+        condition at heading beta, but the 2D Laplace problem with the
+        scattered waves at K (the kx^2 term neglected); for comparison only
+        (docs/theory/oblique.md gives its error on a long twin).
+    richardson : bool, default False
+        Also solve ``section.coarsened(2)`` and return the Richardson
+        extrapolation of the integrated quantities (:data:`EXTRAPOLATED`),
+        the consistent panel pressures and the error estimates, exactly as
+        :func:`.solver.solve` with ``error_levels=2`` does (so that at
+        90 deg the two agree to round-off).
+
+    Returns
+    -------
+    ObliqueSolution
+
+    Raises
+    ------
+    ValueError
+        On a bad section, frequency or heading, naming the value.
+    """
+    if not isinstance(section, Section):
+        raise ValueError(f"section must be a swath_fe.hydro.Section, got {type(section).__name__}")
+    w = frequencies(omega)
+    rho = positive("rho", rho)
+    g = positive("g", g)
+    if model not in ("exact", "strip"):
+        raise ValueError(f"model must be 'exact' or 'strip', got {model!r}")
+    b = _heading(beta)
+    try:
+        eps = float(gap_damping)
+    except (TypeError, ValueError):
+        raise ValueError(f"gap_damping must be a number >= 0, got {gap_damping!r}") from None
+    if not (math.isfinite(eps) and eps >= 0):
+        raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
+    s_b = 0.0 if b % 180.0 == 0.0 else math.sin(math.radians(b))
+    if b % 180.0 == 90.0:
+        s_b = 1.0 if b == 90.0 else -1.0
+    if model == "exact" and abs(s_b) < MIN_SIN_HEADING:
+        raise ValueError(f"heading beta = {beta!r} deg is within {math.degrees(math.asin(MIN_SIN_HEADING)):.2f} deg "
+                         "of head or following seas, where the long-cylinder problem is singular "
+                         "(|sin beta| must be >= MIN_SIN_HEADING)")
+    if richardson:
+        kw = dict(rho=rho, g=g, irregular_removal=irregular_removal, gap_damping=eps, model=model, richardson=False)
+        coarse = solve_oblique(section.coarsened(2), w, b, **kw)
+        fine = solve_oblique(section, w, b, **kw)
+        return _extrapolate(coarse, fine)
+    prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation="potential")
+    nb = prob.nb
+    mirror = prob.mirror
+    body = prob.body
+    y_h, z_h = body.midpoints.T
+    n2h, n3h = body.normals.T
+    n4h = y_h * n3h - z_h * n2h
+    K_all = w**2 / g
+    kx_all, m0_all = section_wavenumbers(K_all, b)
+    if model == "strip":
+        # The section problem of the strip approximation: 2D Laplace (kx = 0
+        # in the field equation), scattered waves at K; the x phase stays.
+        kx_field, m0_field = np.zeros_like(K_all), K_all
+    else:
+        kx_field, m0_field = kx_all, m0_all
+    full = section.full_panels()
+    nw, nfull = w.size, full.n
+    phi = np.zeros((nw, 5, nfull), dtype=complex)
+    nl, ng = prob.nl, prob.ng
+
+    def part(a, b_):  # panels a:b_ of the unknowns' panel set, then their images
+        sets = [PanelSet(ps.start[a:b_], ps.end[a:b_], ps.body[a:b_]) for ps in ([prob.src, prob.msrc] if mirror
+                                                                                 else [prob.src])]
+        return PanelSet.concat(sets)
+
+    gaps, lids = part(nb, nb + ng), part(nb + ng, nb + ng + nl)
+    # The diffraction problem's potential on the gap lid and its interior-lid layer.
+    phi_gap = np.zeros((nw, gaps.n), dtype=complex)
+    sigma = np.zeros((nw, lids.n), dtype=complex)
+    yg = prob.field[prob.gap_rows, 0] if ng else np.zeros(0)
+    for iw in range(nw):
+        om, K, kx, m0 = w[iw], K_all[iw], float(kx_field[iw]), float(m0_field[iw])
+        mats = prob.influence_batch(np.array([m0]))
+        mats = [(S[0], X[0]) for S, X in mats]
+        if kx > 0.0:
+            Cd = _correction_matrices(prob.field, prob.src, nb, K, kx, m0)
+            if mirror:
+                Cm = _correction_matrices(prob.field, prob.msrc, nb, K, kx, m0)
+                mats = [(mats[0][0] + Cd[0] + Cm[0], mats[0][1] + Cd[1] + Cm[1]),
+                        (mats[1][0] + Cd[0] - Cm[0], mats[1][1] + Cd[1] - Cm[1])]
+            else:
+                mats = [(mats[0][0] + Cd[0], mats[0][1] + Cd[1])]
+        c = -1j * g / om
+        ekz = np.exp(K * z_h)
+        ky = K * s_b
+        cosy, siny = np.cos(ky * y_h), np.sin(ky * y_h)
+        # The incident potential at the gap points (z = 0), even and odd parts.
+        gI_e, gI_o = c * np.cos(ky * yg), c * 1j * np.sin(ky * yg)
+        zg = np.zeros_like(gI_e)
+        # Body condition of the diffraction potential: -d phi_I / dn, with
+        # d/dn exp(K z + i ky y) = K (n3 + i sin(beta) n2) exp(...).
+        if not mirror:
+            dI = c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * s_b * n2h)
+            V = np.stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h, -dI], axis=-1)
+            x, xg, sg = _solve(prob, mats[0], K, V, np.stack([zg, zg, zg, gI_e + gI_o], axis=-1))
+            phi[iw, 2], phi[iw, 3], phi[iw, 4], phi[iw, 1] = x.T
+            phi_gap[iw], sigma[iw] = xg[:, 3], sg[:, 3]
+        else:
+            dIe = c * K * ekz * (n3h * cosy - s_b * n2h * siny)
+            dIo = c * K * ekz * (1j * n3h * siny + 1j * s_b * n2h * cosy)
+            xe, ge, se = _solve(prob, mats[0], K, np.stack([-1j * om * n3h, -dIe], axis=-1),
+                                np.stack([zg, gI_e], axis=-1))
+            xo, go, so = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h, -dIo], axis=-1),
+                                np.stack([zg, zg, gI_o], axis=-1))
+            sigma[iw, :nl], sigma[iw, nl:] = se[:, 1] + so[:, 2], se[:, 1] - so[:, 2]
+            phi_gap[iw, :ng], phi_gap[iw, ng:] = ge[:, 1] + go[:, 2], ge[:, 1] - go[:, 2]
+            phi[iw, 3, :nb], phi[iw, 3, nb:] = xe[:, 0], xe[:, 0]
+            phi[iw, 2, :nb], phi[iw, 2, nb:] = xo[:, 0], -xo[:, 0]
+            phi[iw, 4, :nb], phi[iw, 4, nb:] = xo[:, 1], -xo[:, 1]
+            phi[iw, 1, :nb] = xe[:, 1] + xo[:, 2]
+            phi[iw, 1, nb:] = xe[:, 1] - xo[:, 2]
+
+    panels = section_panels(section)
+    yF, zF = panels.midpoints.T
+    ky_all = K_all * s_b
+    phi[:, 0, :] = (-1j * g / w)[:, None] * np.exp(K_all[:, None] * zF + 1j * ky_all[:, None] * yF)
+    pressure = 1j * (w * rho)[:, None, None] * phi
+    gn = panels.generalized_normals() * panels.lengths[:, None]
+    fk = pressure[:, 0, :] @ gn
+    excitation = fk + pressure[:, 1, :] @ gn
+    n2, n3 = panels.normals.T
+    dphiI = phi[:, 0, :] * K_all[:, None] * (n3[None, :] + 1j * s_b * n2[None, :])
+    haskind = fk + rho * np.einsum("wjp,wp->wj", phi[:, 2:5, :] * panels.lengths, dphiI)
+    # The incident potential at the whole gap lid's points (z = 0).
+    phiI_gaps = (-1j * g / w)[:, None] * np.exp(1j * ky_all[:, None] * gaps.midpoints[None, :, 0])
+    amp = _far_field(section.full_panels(), phi[:, 1, :], -dphiI, lids, sigma, gaps, eps * (phi_gap + phiI_gaps),
+                     w, K_all, m0_field, g)
+    return ObliqueSolution(
+        omega=w, wavenumber=K_all, heading=b, kx=kx_all, m0=m0_all, pressure=pressure, froude_krylov=fk,
+        excitation=excitation, excitation_haskind=haskind, diffraction_amplitude=amp, panels=panels, rho=rho, g=g,
+        options={"model": model, "formulation": "potential", "irregular_removal": bool(irregular_removal),
+                 "gap_damping": eps, "n_gap_panels": ng, "n_body_panels": nb,
+                 "n_lid_panels": prob.nl, "mirror": mirror, "n_gauss": N_GAUSS},
+    )
+
+
+def _solve(prob: SectionProblem, mats, K: float, v_body, phiI_gap):
+    """The body potential (nb, ncol), the gap-lid potential (ng, ncol) and the
+    interior-lid layer (nl, ncol) of one symmetry class, for body normal
+    velocities v_body (nb, ncol) and incident potentials phiI_gap (ng, ncol)
+    at the gap points."""
+    A = prob.assemble(mats, K)
+    R = prob.rhs(mats, K, v_body, phiI_gap)
+    x = np.linalg.solve(A, R)
+    nb, ng = prob.nb, prob.ng
+    return x[:nb], x[nb:nb + ng], x[nb + ng:]
+
+
+def _far_field(full: PanelSet, phi, v, lids: PanelSet, sigma, gaps: PanelSet, gap_term, w, K, m0, g) -> np.ndarray:
+    """(n_omega, 2) complex: far-field elevation amplitudes toward +y and -y
+    of a potential with body values phi (n_omega, n) and normal derivative v
+    (n_omega, n) on the whole section's panels.
+
+    Green's identity with the far field of the oblique Green function,
+    G ~ -2 pi i (K/m0) exp(K (z + eta)) exp(+-i m0 (y - xi)), gives
+    phi ~ C exp(K z +- i m0 y) with
+    C = (K/m0) {-i sum_j [phi_j (K n_eta -+ i m0 n_xi) - v_j] I_j - i sum_l sigma_l I_l
+                - K sum_g gap_term_g I_g},
+    I = int exp(K eta -+ i m0 xi) ds over a body panel j, an interior-lid
+    panel l (the auxiliary layer of the extinction rows, sigma (n_omega,
+    n_lid)) or a gap-lid panel g (gap_term = eps (phi + phi_I) there, the
+    damping lid's source); the elevation amplitude is i w C / g.
+    """
+    out = np.empty((w.size, 2), dtype=complex)
+    for k, sgn in enumerate((1.0, -1.0)):
+        def integral(ps):
+            return _exp_integral(ps, K, -sgn * m0)
+
+        nrm = full.normals
+        fac = K[:, None] * nrm[None, :, 1] - 1j * sgn * m0[:, None] * nrm[None, :, 0]
+        C = -1j * np.sum((phi * fac - v) * integral(full), axis=1)
+        if lids.n:
+            C = C - 1j * np.sum(sigma * integral(lids), axis=1)
+        if gaps.n:
+            C = C - K * np.sum(gap_term * integral(gaps), axis=1)
+        out[:, k] = 1j * w * (K / m0) * C / g
+    return out
+
+
+def _exp_integral(ps: PanelSet, K, ky) -> np.ndarray:
+    """(n_omega, n) complex: int exp(K eta + i ky xi) ds over each straight
+    panel, exactly (the exponent is linear along the panel), for (n_omega,)
+    arrays K and ky."""
+    K = np.asarray(K, dtype=float)[:, None]
+    ky = np.asarray(ky, dtype=float)[:, None]
+    a = K * ps.start[:, 1] + 1j * ky * ps.start[:, 0]
+    d = K * (ps.end[:, 1] - ps.start[:, 1]) + 1j * ky * (ps.end[:, 0] - ps.start[:, 0])
+    L = ps.lengths
+    ea = np.exp(a)
+    small = np.abs(d) < 1e-8
+    with np.errstate(divide="ignore", invalid="ignore"):
+        val = ea * np.expm1(d) * L / d
+    return np.where(small, L * ea * (1 + 0.5 * d), val)
+
+
+def _extrapolate(coarse: ObliqueSolution, fine: ObliqueSolution) -> ObliqueSolution:
+    """The two levels' Richardson extrapolation, by the functions (and so the
+    order, blending and pressure correction) of :func:`.richardson.extrapolate`."""
+    from .richardson import ORDER, blend_weight, combine, consistent_pressure
+
+    wgt = blend_weight(coarse, fine)
+    vals, errs = {}, {}
+    for name in EXTRAPOLATED:
+        vals[name], errs[name] = combine(getattr(fine, name), getattr(coarse, name), wgt, ORDER)
+    vals["pressure"] = consistent_pressure(coarse, fine, wgt, ORDER)
+    opts = dict(fine.options)
+    opts["richardson"] = {"order": ORDER, "coarse_body_panels": int(coarse.options["n_body_panels"]),
+                          "fine_body_panels": int(fine.options["n_body_panels"])}
+    return replace(fine, **vals, error=errs, levels=(coarse, fine), richardson_weight=wgt, options=opts)
