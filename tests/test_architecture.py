@@ -212,8 +212,8 @@ def test_no_import_cycle_in_swath_fe():
 # --------------------------------------------------------------------------------------
 MAX_MODULE_LINES = 600
 LONG_MODULES = {
-    "swath_fe.analysis": "the strip analysis of one hull (grid, section solves, motions, cut loads, accuracy "
-                         "estimate); issue 21 points 1-2 rework it into one Analysis for every backend",
+    "swath_fe.analysis": "the strip analysis of one hull: its settings, its result (Analysis: at, sea-state "
+                         "models) and the adaptive run (analyse); estimates, grid and poles are modules of their own",
     "swath_fe.config": "the config reader: the TOML file's keys, checked, into the pipeline's inputs",
     "swath_fe.pipeline": "the run orchestrator: one config through every stage to the output directory",
     "swath_fe.roll_damping": "viscous roll damping (linear and cross-flow drag parts) and its linearisation",
