@@ -45,7 +45,8 @@ import numpy as np
 from ..validators import frequencies, positive
 from .green_oblique import correction, section_wavenumbers
 from .section import PanelSet, Section
-from .solver import POTENTIALS, Panels, SectionProblem, section_panels
+from .richardson import extrapolate
+from .solver import POTENTIALS, Panels, SectionProblem, gap_damping_value, section_panels
 
 N_GAUSS = 2  # points per panel for the smooth correction C (2 -> 6 changes the forces by < 1.4e-6)
 _GX, _GW = np.polynomial.legendre.leggauss(N_GAUSS)
@@ -240,12 +241,7 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
     if model not in ("exact", "strip"):
         raise ValueError(f"model must be 'exact' or 'strip', got {model!r}")
     b = _heading(beta)
-    try:
-        eps = float(gap_damping)
-    except (TypeError, ValueError):
-        raise ValueError(f"gap_damping must be a number >= 0, got {gap_damping!r}") from None
-    if not (math.isfinite(eps) and eps >= 0):
-        raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
+    eps = gap_damping_value(gap_damping)
     s_b = 0.0 if b % 180.0 == 0.0 else math.sin(math.radians(b))
     if b % 180.0 == 90.0:
         s_b = 1.0 if b == 90.0 else -1.0
@@ -257,7 +253,7 @@ def solve_oblique(section: Section, omega, beta, *, rho: float = 1025.0, g: floa
         kw = dict(rho=rho, g=g, irregular_removal=irregular_removal, gap_damping=eps, model=model, richardson=False)
         coarse = solve_oblique(section.coarsened(2), w, b, **kw)
         fine = solve_oblique(section, w, b, **kw)
-        return _extrapolate(coarse, fine)
+        return extrapolate(coarse, fine, names=EXTRAPOLATED)
     prob = SectionProblem(section, irregular_removal=irregular_removal, gap_damping=eps, formulation="potential")
     nb = prob.nb
     mirror = prob.mirror
@@ -413,17 +409,3 @@ def _exp_integral(ps: PanelSet, K, ky) -> np.ndarray:
     return np.where(small, L * ea * (1 + 0.5 * d), val)
 
 
-def _extrapolate(coarse: ObliqueSolution, fine: ObliqueSolution) -> ObliqueSolution:
-    """The two levels' Richardson extrapolation, by the functions (and so the
-    order, blending and pressure correction) of :func:`.richardson.extrapolate`."""
-    from .richardson import ORDER, blend_weight, combine, consistent_pressure
-
-    wgt = blend_weight(coarse, fine)
-    vals, errs = {}, {}
-    for name in EXTRAPOLATED:
-        vals[name], errs[name] = combine(getattr(fine, name), getattr(coarse, name), wgt, ORDER)
-    vals["pressure"] = consistent_pressure(coarse, fine, wgt, ORDER)
-    opts = dict(fine.options)
-    opts["richardson"] = {"order": ORDER, "coarse_body_panels": int(coarse.options["n_body_panels"]),
-                          "fine_body_panels": int(fine.options["n_body_panels"])}
-    return replace(fine, **vals, error=errs, levels=(coarse, fine), richardson_weight=wgt, options=opts)

@@ -177,7 +177,7 @@ def error_factor(weight, order: float = ORDER) -> np.ndarray:
     return w * richardson_factor(order) + 1.0 - w
 
 
-def extrapolate(coarse, fine, order: float = ORDER, coarsest=None):
+def extrapolate(coarse, fine, order: float = ORDER, coarsest=None, names=EXTRAPOLATED):
     """Richardson-extrapolated solution of one section from two panel levels.
 
     Parameters
@@ -190,6 +190,10 @@ def extrapolate(coarse, fine, order: float = ORDER, coarsest=None):
     coarsest : SectionSolution, optional
         A third level with four times the panel size, nested in the others:
         the error estimates are then those of :func:`three_level_error`.
+    names : sequence of str
+        The attributes extrapolated (default :data:`EXTRAPOLATED`; a solution
+        of another problem, e.g. :class:`swath_fe.hydro.oblique.ObliqueSolution`,
+        names its own); ``pressure`` always gets the consistent correction.
 
     Returns
     -------
@@ -204,7 +208,7 @@ def extrapolate(coarse, fine, order: float = ORDER, coarsest=None):
         raise ValueError("extrapolate: the two levels are on different frequency grids")
     w = blend_weight(coarse, fine)
     vals, errs = {}, {}
-    for name in EXTRAPOLATED:
+    for name in names:
         vals[name], errs[name] = combine(getattr(fine, name), getattr(coarse, name), w, order)
     vals["pressure"] = consistent_pressure(coarse, fine, w, order)
     opts = dict(fine.options)
@@ -216,7 +220,7 @@ def extrapolate(coarse, fine, order: float = ORDER, coarsest=None):
             raise ValueError("extrapolate: the coarsest level is on a different frequency grid")
         wc = blend_weight(coarsest, coarse)
         observed = {}
-        for name in EXTRAPOLATED:
+        for name in names:
             errs[name], observed[name] = three_level_error(getattr(fine, name), getattr(coarse, name),
                                                            getattr(coarsest, name), w, wc, order)
         opts["richardson"].update(coarsest_body_panels=int(coarsest.options.get("n_body_panels", 0)),

@@ -548,6 +548,17 @@ class SectionProblem:
         return out
 
 
+def gap_damping_value(gap_damping) -> float:
+    """``gap_damping`` as a float, ValueError naming it unless it is a finite number >= 0."""
+    try:
+        eps = float(gap_damping)
+    except (TypeError, ValueError):
+        raise ValueError(f"gap_damping must be a number >= 0, got {gap_damping!r}") from None
+    if not (math.isfinite(eps) and eps >= 0):
+        raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
+    return eps
+
+
 def solve(
     section: Section,
     omega,
@@ -610,12 +621,7 @@ def solve(
     w = frequencies(omega)
     rho = positive("rho", rho)
     g = positive("g", g)
-    try:
-        eps = float(gap_damping)
-    except (TypeError, ValueError):
-        raise ValueError(f"gap_damping must be a number >= 0, got {gap_damping!r}") from None
-    if not (math.isfinite(eps) and eps >= 0):
-        raise ValueError(f"gap_damping must be finite and >= 0, got {gap_damping!r}")
+    eps = gap_damping_value(gap_damping)
     if formulation not in ("potential", "source"):
         raise ValueError(f"formulation must be 'potential' or 'source', got {formulation!r}")
     if error_levels not in (2, 3):
