@@ -4,8 +4,22 @@ import importlib
 import importlib.util
 import os
 import shutil
+import sys
 
-import pytest
+# Single-threaded BLAS in the test process, as the CLI runs (swath_fe.cli and
+# its pool workers, swath_fe.procpool): it must be set before numpy is first
+# imported, which no test module has done yet when pytest imports this file.
+# Threaded OpenBLAS made the small dense problems of the tests up to 100x
+# slower on the 2-core machine: one eigvals of the benchmark twin section's
+# 106 x 106 system (swath_fe.hydro.resonance) took 0.21 s of CPU threaded
+# against 0.0019 s single-threaded, under load; an explicit
+# OPENBLAS_NUM_THREADS (or OMP/MKL) in the environment still wins.
+from swath_fe.cli import _single_thread_blas_here  # noqa: E402 (imports no numpy)
+
+_NUMPY_BEFORE_CONFTEST = "numpy" in sys.modules
+_single_thread_blas_here()
+
+import pytest  # noqa: E402
 
 
 def _in_ci() -> bool:
