@@ -14,10 +14,9 @@ import sys
 # 106 x 106 system (swath_fe.hydro.resonance) took 0.21 s of CPU threaded
 # against 0.0019 s single-threaded, under load; an explicit
 # OPENBLAS_NUM_THREADS (or OMP/MKL) in the environment still wins.
-from swath_fe.cli import _single_thread_blas_here  # noqa: E402 (imports no numpy)
-
 _NUMPY_BEFORE_CONFTEST = "numpy" in sys.modules
-_single_thread_blas_here()
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # the CLI's own three
+    os.environ.setdefault(_var, "1")
 
 import pytest  # noqa: E402
 
