@@ -52,3 +52,32 @@ def make_case(tmp_path: Path, twin_stl: Path, *, extra: str = "", hull_extra: st
     path = tmp_path / name
     path.write_text(FAST_CASE_TOML.format(extra=extra, hull_extra=hull_extra, z_g=z_g), encoding="utf-8")
     return path
+
+
+def finished_run(d: Path, twin_stl: Path, *, extra: str = "") -> Path:
+    """One finished ``swath-fe run`` of the fast case into ``d / "o"`` (config
+    ``d / "twin.toml"``, ``extra`` as for :func:`make_case`); returns ``d``.
+
+    Made once per module and copied by :func:`copy_of_run` for each test that
+    needs a previous output: the outputs hold no absolute path and no process
+    id (tests/test_faults.py checks), so a copy is what a run into the copy's
+    own directory writes."""
+    import contextlib
+    import io
+
+    from swath_fe import cli
+
+    cfg = make_case(d, twin_stl, extra=extra)
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()) as err:
+        code = cli.main(["run", str(cfg), "--out", str(d / "o"), "--workers", "1", "--quiet"])
+    assert code == 0, err.getvalue()
+    return d
+
+
+def copy_of_run(template: Path, tmp_path: Path) -> tuple[Path, Path]:
+    """(config, output directory) of a byte-for-byte copy of :func:`finished_run`'s
+    ``template`` in ``tmp_path``; the tests may change the copy freely."""
+    import shutil
+
+    shutil.copytree(template, tmp_path, dirs_exist_ok=True)
+    return tmp_path / "twin.toml", tmp_path / "o"

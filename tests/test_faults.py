@@ -33,7 +33,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers_cases import FAST_CASE_TOML, make_case, write_twin_stl
+from helpers_cases import FAST_CASE_TOML, copy_of_run, finished_run, make_case, write_twin_stl
 from swath_fe import cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -88,26 +88,15 @@ def fast_config(tmp_path, twin_stl, *, replace=(), extra="", name="twin.toml") -
 @pytest.fixture(scope="module")
 def first_run_template(tmp_path_factory, twin_stl) -> Path:
     """One finished run (config, hull and output ``o``), copied by :func:`first_run`."""
-    import contextlib
-    import io
-
-    d = tmp_path_factory.mktemp("first_run")
-    cfg = make_case(d, twin_stl)
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()) as err:
-        code = cli.main(["run", str(cfg), "--out", str(d / "o"), "--workers", "1", "--quiet"])
-    assert code == 0, err.getvalue()
-    return d
+    return finished_run(tmp_path_factory.mktemp("first_run"), twin_stl)
 
 
 @pytest.fixture
 def first_run(tmp_path, first_run_template):
     """A finished run in tmp_path/o (the output a later run must not damage):
     a byte-for-byte copy of one run, with its config in tmp_path."""
-    import shutil
-
-    shutil.copytree(first_run_template, tmp_path, dirs_exist_ok=True)
-    out = tmp_path / "o"
-    return tmp_path / "twin.toml", out, snapshot(out)
+    cfg, out = copy_of_run(first_run_template, tmp_path)
+    return cfg, out, snapshot(out)
 
 
 # ------------------------------------------------------------ defect 1: the user's files in --out

@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 import trimesh
 
-from helpers_cases import make_case, write_twin_stl
+from helpers_cases import copy_of_run, finished_run, write_twin_stl
 from swath_fe import cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -39,12 +39,19 @@ def run_cli(capsys, *argv):
 
 
 # ------------------------------------------------------------ point 2: one unit
+@pytest.fixture(scope="module")
+def first_run_template(tmp_path_factory, twin_stl) -> Path:
+    """One finished run with the CalculiX deck (config, hull and output ``o``),
+    copied by :func:`first_run`: one run per module instead of one per test."""
+    return finished_run(tmp_path_factory.mktemp("first_run"), twin_stl,
+                        extra="[output]\nformats = ['hdf5', 'calculix']\n")
+
+
 @pytest.fixture
-def first_run(tmp_path, twin_stl, capsys):
-    cfg = make_case(tmp_path, twin_stl, extra="[output]\nformats = ['hdf5', 'calculix']\n")
-    out = tmp_path / "o"
-    code, _, err = run_cli(capsys, "run", cfg, "--out", out, "--workers", 1, "--quiet")
-    assert code == 0, err
+def first_run(tmp_path, first_run_template):
+    """A finished run in tmp_path/o (a byte-for-byte copy of one run, its config
+    in tmp_path): the output a later run must keep whole or replace."""
+    cfg, out = copy_of_run(first_run_template, tmp_path)
     return cfg, out, snapshot(out)
 
 
