@@ -4,8 +4,21 @@ import importlib
 import importlib.util
 import os
 import shutil
+import sys
 
-import pytest
+# Single-threaded BLAS in the test process, as the CLI runs (swath_fe.cli and
+# its pool workers, swath_fe.procpool): it must be set before numpy is first
+# imported, which no test module has done yet when pytest imports this file.
+# Threaded OpenBLAS made the small dense problems of the tests up to 100x
+# slower on the 2-core machine: one eigvals of the benchmark twin section's
+# 106 x 106 system (swath_fe.hydro.resonance) took 0.21 s of CPU threaded
+# against 0.0019 s single-threaded, under load; an explicit
+# OPENBLAS_NUM_THREADS (or OMP/MKL) in the environment still wins.
+_NUMPY_BEFORE_CONFTEST = "numpy" in sys.modules
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # the CLI's own three
+    os.environ.setdefault(_var, "1")
+
+import pytest  # noqa: E402
 
 
 def _in_ci() -> bool:
