@@ -14,11 +14,8 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(VENV)/bin/swath-fe run examples/swath4.toml --out out/swath4
 
-# The default suite on two pytest-xdist workers (the 2-core CI machine): its tests
-# are mostly single-process and single-threaded (tests/conftest.py), each in its own
-# tmp_path.  Serial: pytest -m "not slow".
 test: $(STAMP)
-	$(PY) -m pytest -m "not slow" -n 2
+	$(PY) -m pytest -m "not slow"
 
 test-all: $(STAMP)
 	$(PY) -m pytest
