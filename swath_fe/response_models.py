@@ -198,14 +198,16 @@ class StripModel(ResponseModel):
     """The strip-wise model: every wet station's section, five modes."""
 
     name = "strip"
+    #: The Analysis attributes holding this model's transfer functions on the grid.
+    grid_attributes = ("loads", "motions")
 
     @property
     def loads(self):
-        return self.analysis.loads
+        return getattr(self.analysis, self.grid_attributes[0])
 
     @property
     def motions(self):
-        return self.analysis.motions
+        return getattr(self.analysis, self.grid_attributes[1])
 
     def at(self, omega) -> ModelResponse:
         r = self.analysis.at(omega, model=self.name)
@@ -226,14 +228,7 @@ class Model2D(StripModel):
     of other stations)."""
 
     name = "2d"
-
-    @property
-    def loads(self):
-        return self.analysis.loads_2d
-
-    @property
-    def motions(self):
-        return self.analysis.motions_2d
+    grid_attributes = ("loads_2d", "motions_2d")
 
     def band_mask(self, omega) -> np.ndarray:
         return np.zeros(np.shape(omega), dtype=bool)

@@ -42,16 +42,17 @@ def positive(name: str, value, *, owner: str | None = None) -> float:
     return v
 
 
-def frequencies(omega) -> np.ndarray:
-    """(n,) float: ``omega`` (rad/s, scalar or 1-D) checked non-empty, finite and > 0."""
+def frequencies(omega, name: str = "omega") -> np.ndarray:
+    """(n,) float: ``omega`` (rad/s, scalar or 1-D) checked non-empty, finite and > 0;
+    the messages call it ``name``."""
     try:
         w = np.atleast_1d(np.asarray(omega, dtype=float))
     except (TypeError, ValueError):
-        raise ValueError(f"omega must be a real number or array of them in rad/s, got {omega!r}") from None
+        raise ValueError(f"{name} must be a real number or array of them in rad/s, got {omega!r}") from None
     if w.ndim != 1 or w.size == 0:
-        raise ValueError(f"omega must be a non-empty 1-D array in rad/s, got shape {w.shape}")
+        raise ValueError(f"{name} must be a non-empty 1-D array in rad/s, got shape {w.shape}")
     bad = ~np.isfinite(w) | (w <= 0)
     if bad.any():
         i = int(np.argmax(bad))
-        raise ValueError(f"omega must be finite and > 0 rad/s; omega[{i}] = {float(w[i])!r}")
+        raise ValueError(f"{name} must be finite and > 0 rad/s; {name}[{i}] = {float(w[i])!r}")
     return w

@@ -78,3 +78,12 @@ def mystran_or_skip() -> str:
     if exe is None:
         _skip_or_fail("MYSTRAN is not installed (run: make mystran, or bash .ci/install_mystran.sh)")
     return exe
+
+
+@pytest.fixture(scope="module")
+def twin_stl(tmp_path_factory):
+    """The PrismaticTwin hull (circular cylinders and struts, 40 m long) as an STL
+    (tests/helpers_cases.py), one per test module."""
+    from helpers_cases import write_twin_stl
+
+    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")

@@ -81,3 +81,58 @@ def copy_of_run(template: Path, tmp_path: Path) -> tuple[Path, Path]:
 
     shutil.copytree(template, tmp_path, dirs_exist_ok=True)
     return tmp_path / "twin.toml", tmp_path / "o"
+
+
+#: The smallest valid config around a hull file ``hull.stl`` (the config and long-term tests).
+MINIMAL_TOML = """
+[hull]
+file = "hull.stl"
+[mass]
+z_g = 0.0
+[crossdeck]
+neutral_axis_height = 3.0
+"""
+
+
+def run_cli(capsys, *argv):
+    """(exit status, stdout, stderr) of ``swath-fe argv`` run in this process."""
+    from swath_fe import cli
+
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def session_processes(sid: int) -> list[tuple[int, int, str]]:
+    """(pid, ppid, command line) of every live process of session ``sid`` (Linux /proc)."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+            cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        fields = stat[stat.rindex(")") + 2:].split()
+        state, ppid, session = fields[0], int(fields[1]), int(fields[3])
+        if session == sid and state != "Z":
+            out.append((int(d.name), ppid, cmd))
+    return out
+
+
+def kill_session(sid: int, proc) -> None:
+    """SIGKILL every process of session ``sid`` and reap ``proc`` (a subprocess.Popen):
+    a test that starts the CLI in its own session never leaves strays behind, even
+    when it fails."""
+    import os
+    import signal
+
+    for pid, _, _ in session_processes(sid):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    if proc.poll() is None:
+        proc.kill()
+        proc.wait()

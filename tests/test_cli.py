@@ -11,7 +11,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from helpers_cases import make_case as shared_make_case, write_twin_stl
+from helpers_cases import make_case as shared_make_case, run_cli
 from swath_fe import __version__, cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -33,20 +33,8 @@ name = "prismatic twin"
 """
 
 
-@pytest.fixture(scope="module")
-def twin_stl(tmp_path_factory) -> Path:
-    """Prismatic twin hull (circular cylinders and struts, 40 m long) as an STL."""
-    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
-
-
 def make_case(tmp_path: Path, twin_stl: Path, *, z_g: float = 0.0, extra: str = "") -> Path:
     return shared_make_case(tmp_path, twin_stl, z_g=z_g, extra=CLI_EXTRA + extra)
-
-
-def run_cli(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # ---------------------------------------------------------------- run

@@ -11,6 +11,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
+from helpers_cases import MINIMAL_TOML
 from swath_fe.statistics import seastates as spectra
 from swath_fe.analysis import AnalysisSettings
 from swath_fe.config import SCHEMA_PATH, Config, config_schema, load_config, validate_data
@@ -31,14 +32,7 @@ def write_config(tmp_path: Path, text: str, *, hull: bool = True) -> Path:
     return path
 
 
-BASE_TOML = """
-[hull]
-file = "hull.stl"
-[mass]
-z_g = 0.0
-[crossdeck]
-neutral_axis_height = 3.0
-"""
+BASE_TOML = MINIMAL_TOML
 
 
 def _walk(schema, root, where="config"):

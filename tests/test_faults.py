@@ -33,22 +33,10 @@ from pathlib import Path
 
 import pytest
 
-from helpers_cases import FAST_CASE_TOML, copy_of_run, finished_run, make_case, write_twin_stl
-from swath_fe import cli
+from helpers_cases import copy_of_run, finished_run, kill_session, make_case, run_cli, session_processes
 
 ROOT = Path(__file__).resolve().parent.parent
 linux_only = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc (Linux)")
-
-
-@pytest.fixture(scope="module")
-def twin_stl(tmp_path_factory) -> Path:
-    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
-
-
-def run_cli(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def snapshot(d: Path) -> dict:
@@ -553,7 +541,6 @@ def signal_in_stage(first_run, tmp_path, stage, sig, *, swallow=False, second=Fa
     down; once it is in that stage send ``sig`` to the main process only.
     Returns (exit status, seconds from the signal to the exit, stderr,
     processes of the session left 2 s after the exit)."""
-    from test_run_lifecycle import session_processes
 
     cfg, out, before = first_run
     cfg.write_text(cfg.read_text().replace("n = 8", "n = 10"))  # a different run
@@ -594,14 +581,7 @@ def signal_in_stage(first_run, tmp_path, stage, sig, *, swallow=False, second=Fa
             left = session_processes(sid)
         return code, elapsed, err_path.read_text(), left
     finally:
-        for pid, _, _ in session_processes(sid):
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        kill_session(sid, proc)
 
 
 @linux_only

@@ -29,6 +29,7 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize
 
+from helpers_cases import MINIMAL_TOML
 from swath_fe.statistics import Bretschneider, WaveClimate, response_moments
 from swath_fe.statistics.long_term_statistics import (
     SECONDS_PER_YEAR,
@@ -201,14 +202,7 @@ def test_jonswap_cells_keep_their_tz():
 # --------------------------------------------------------------------------------------
 # The config: [long_term] and [rules] through load_config (what `swath-fe validate` reads)
 # --------------------------------------------------------------------------------------
-CFG = """
-[hull]
-file = "hull.stl"
-[mass]
-z_g = 0.0
-[crossdeck]
-neutral_axis_height = 3.0
-"""
+CFG = MINIMAL_TOML
 
 
 def _load(tmp_path, extra, csv_text=None):

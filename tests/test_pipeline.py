@@ -13,14 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from helpers_cases import make_case, write_twin_stl
+from helpers_cases import make_case
 from swath_fe.config import load_config
 from swath_fe.pipeline import RUN_OUTPUTS, SUMMARY_NAME, InputError, RunResult, run
-
-
-@pytest.fixture(scope="module")
-def twin_stl(tmp_path_factory) -> Path:
-    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
 
 
 def test_run_returns_what_it_wrote_and_prints_nothing(tmp_path, twin_stl, capsys):

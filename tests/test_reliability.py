@@ -15,23 +15,12 @@ import numpy as np
 import pytest
 import trimesh
 
-from helpers_cases import make_case, write_twin_stl
+from helpers_cases import make_case, run_cli
 from helpers_geometry import PrismaticTwin
 from swath_fe import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 SWATH4_STL = ROOT / "examples" / "swath4.stl"
-
-@pytest.fixture(scope="module")
-def twin_stl(tmp_path_factory) -> Path:
-    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
-
-
-def run_cli(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
 
 @pytest.fixture
 def no_analysis(monkeypatch):

@@ -14,28 +14,16 @@ import time
 from pathlib import Path
 
 import pytest
-import trimesh
 
-from helpers_cases import copy_of_run, finished_run, write_twin_stl
-from swath_fe import cli
+from helpers_cases import copy_of_run, finished_run, kill_session, run_cli, session_processes
 
 ROOT = Path(__file__).resolve().parent.parent
 linux_only = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc (Linux)")
-
-@pytest.fixture(scope="module")
-def twin_stl(tmp_path_factory) -> Path:
-    return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
 
 
 def snapshot(d: Path) -> dict:
     """Relative path -> bytes of every file under d."""
     return {p.relative_to(d).as_posix(): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
-
-
-def run_cli(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # ------------------------------------------------------------ point 2: one unit
@@ -146,24 +134,6 @@ def test_kill_in_the_middle_of_writing(first_run):
 
 
 # ------------------------------------------------------------ point 1: no orphans
-def session_processes(sid: int) -> list[tuple[int, int, str]]:
-    """(pid, ppid, command line) of every live process of session ``sid``."""
-    out = []
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            stat = (d / "stat").read_text()
-            cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
-        except OSError:
-            continue
-        fields = stat[stat.rindex(")") + 2:].split()
-        state, ppid, session = fields[0], int(fields[1]), int(fields[3])
-        if session == sid and state != "Z":
-            out.append((int(d.name), ppid, cmd))
-    return out
-
-
 def kill_and_check(argv, sig, tmp_path, *, min_workers=2, timeout_start=240.0, grace=5.0):
     """Start ``swath-fe argv`` in its own session, wait until its pool workers
     run, send ``sig`` to the main process only (as ``timeout``, a scheduler or
@@ -193,15 +163,7 @@ def kill_and_check(argv, sig, tmp_path, *, min_workers=2, timeout_start=240.0, g
             left = session_processes(sid)
         return code, err_path.read_text(), left
     finally:
-        with_pids = session_processes(sid)
-        for pid, _, _ in with_pids:  # never leave strays behind, even when the test fails
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        kill_session(sid, proc)  # never leave strays behind, even when the test fails
 
 
 RUN_ARGV = ["run", ROOT / "examples" / "swath4.toml", "--workers", "2", "--no-adapt", "--quiet"]

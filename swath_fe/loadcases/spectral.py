@@ -42,6 +42,7 @@ import numpy as np
 
 from .. import conventions
 from ..response_models import response_model
+from ..validators import frequencies
 from .cases import WaveCase, check_load_case_model
 from .container import (
     AVAILABLE_HEADINGS,
@@ -97,14 +98,7 @@ def spectral_frequencies(analysis, *, omegas=None, n_frequencies: int = DEFAULT_
     """
     check_load_case_model(model, analysis_3d)
     if omegas is not None:
-        w = np.atleast_1d(np.asarray(omegas, dtype=float))
-        if w.ndim != 1 or w.size == 0:
-            raise ValueError(f"omegas must be a non-empty 1-D sequence of rad/s, got {omegas!r}")
-        bad = ~np.isfinite(w) | (w <= 0)
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise ValueError(f"omegas must be finite and > 0 rad/s; omegas[{k}] = {float(w[k])!r}")
-        return np.unique(w)
+        return np.unique(frequencies(omegas, "omegas"))
     integer = isinstance(n_frequencies, (int, np.integer)) and not isinstance(n_frequencies, bool)
     n = int(n_frequencies) if integer else None
     if n is None or n < 1:
