@@ -2,9 +2,10 @@
 
 Each run config in examples/*.toml goes through :func:`swath_fe.pipeline.run`
 (analysis, statistics, design wave and load cases, report, results file) on a
-reduced grid: 12 stations, 30 panels per demihull, 40 base frequencies, the
+reduced grid: 16 stations, 24 panels per demihull, 30 base frequencies, the
 adaptive grid on (the gap resonances, their bands along the hull and the
-refinement are the point).  Then, for every reported load peak:
+refinement are the point), and a config's 3D modelling-error check on 600
+panels at 4 frequencies.  Then, for every reported load peak:
 
 * it does not lie in a gap-resonance band or a resonance's neighbourhood
   (:meth:`swath_fe.analysis.Analysis.gap_spike_mask`);
@@ -28,6 +29,7 @@ and by tests/test_example_sweep.py.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +43,14 @@ RUN_CONFIGS = sorted(p for p in EXAMPLES.glob("*.toml") if "[hull]" in p.read_te
 #: the reduced grid, written into a copy of each config (the run's own keys)
 REDUCED_STATIONS = "[stations]\nn = 16\nn_panels = 24\nrichardson = false\n"
 REDUCED_FREQUENCIES = "\n[frequencies]\nn = 30\n"
+#: the 3D modelling-error check of the configs that ask for one, on a coarse panel mesh and four
+#: frequencies (its accuracy is tests/test_modelling_error.py's and the README's; here it must run)
+REDUCED_3D = "[hydro]\npanels = 600\n"
+REDUCED_3D_FREQUENCIES = "n_frequencies = 4\n"
+#: section-solve processes: one.  On these reduced grids a pool's start-up (spawned processes that
+#: import the package) costs more than it saves: the module took 62 s wall and 63 s CPU in one
+#: process against 80 s and 106 s with two workers, alone on the 2-core machine
+WORKERS = 1
 
 
 def _reduced_config(src: Path, tmp: Path) -> Path:
@@ -56,6 +66,10 @@ def _reduced_config(src: Path, tmp: Path) -> Path:
         text = text.replace("\n[frequencies]\n", REDUCED_FREQUENCIES + "\n", 1)
     else:
         text += REDUCED_FREQUENCIES
+    if "\n[hydro]\n" in text:
+        assert "\npanels =" not in text, src
+        text = text.replace("[hydro]\n", REDUCED_3D, 1)
+        text = re.sub(r"(?m)^n_frequencies = \d+\n", REDUCED_3D_FREQUENCIES, text)
     dst.write_text(text)
     return dst
 
@@ -84,7 +98,7 @@ def test_every_toml_is_covered():
 def example_run(request, tmp_path_factory):
     out = tmp_path_factory.mktemp(Path(request.param).stem)
     cfg = load_config(_reduced_config(EXAMPLES / request.param, out))
-    return request.param, run(cfg, out / "run", overrides={"workers": 2})
+    return request.param, run(cfg, out / "run", overrides={"workers": WORKERS})
 
 
 def test_example_runs_and_its_peaks_are_broad_maxima(example_run):

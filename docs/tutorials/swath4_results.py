@@ -23,11 +23,13 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def quick_config(out_dir: Path) -> Path:
     """examples/swath4.toml on a reduced grid (8 stations, one panel level, 14 frequencies,
-    no adaptation), written into ``out_dir``: what the test suite runs."""
+    no adaptation; the 3D check on 600 panels at 4 frequencies), written into ``out_dir``:
+    what the test suite runs."""
     text = (ROOT / "examples" / "swath4.toml").read_text()
     text = text.replace('file = "swath4.stl"', f'file = "{ROOT / "examples" / "swath4.stl"}"')
     text = text.replace('target_mesh = "swath4_fe.inp"', f'target_mesh = "{ROOT / "examples" / "swath4_fe.inp"}"')
     text = text.replace("[stations]\nn = 40", "[stations]\nn = 8\nrichardson = false")
+    text = text.replace("[hydro]\n", "[hydro]\npanels = 600\n").replace("n_frequencies = 5", "n_frequencies = 4")
     text += "\n[frequencies]\nn = 14\nadapt = false\n"
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / "swath4_quick.toml"
