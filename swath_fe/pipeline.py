@@ -903,7 +903,7 @@ def release_free_memory() -> None:
 def run_3d(config, analysis, mass, *, scheduler: str | None = None, dask_workers: int | None = None,
            progress: Callable | None = None, prefetch=None):
     """The 3D backend (:mod:`swath_fe.hydro3d`) beside the strip analysis: its
-    frequencies on the local pool (``analysis.settings.workers``, default the
+    frequencies on the local pool (``analysis.settings.workers``, else ``SWATH_FE_WORKERS``, else the
     CPU count) or on Dask (a scheduler address, or a LocalCluster of
     ``dask_workers`` processes).
 
@@ -919,9 +919,8 @@ def run_3d(config, analysis, mass, *, scheduler: str | None = None, dask_workers
     InputError
         An optional dependency (capytaine, distributed) is missing.
     """
-    import os
-
     from swath_fe.hydro3d.compare import run_compare
+    from swath_fe.procpool import local_workers
 
     n = int(config.section("hydro").get("n_frequencies", 24))
     callback = _stage_progress(progress)
@@ -937,7 +936,7 @@ def run_3d(config, analysis, mass, *, scheduler: str | None = None, dask_workers
                     cluster = stack.enter_context(LocalCluster(n_workers=int(dask_workers), threads_per_worker=1,
                                                                processes=True, dashboard_address=None))
                     client = stack.enter_context(Client(cluster))
-            workers = analysis.settings.workers if analysis.settings.workers is not None else (os.cpu_count() or 1)
+            workers = local_workers(analysis.settings.workers)
             from swath_fe.hydro3d.capytaine_backend import CapytaineBackend
 
             hy = config.section("hydro")

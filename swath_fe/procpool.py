@@ -33,6 +33,39 @@ def single_thread_blas():
                 os.environ[k] = v
 
 
+#: The environment variable that sets the processes of every local pool when a run does not
+#: (``workers`` unset): the section solutions, the 3D frequencies and a sweep's variants.
+WORKERS_ENV = "SWATH_FE_WORKERS"
+
+
+def env_workers() -> int | None:
+    """The processes ``SWATH_FE_WORKERS`` asks for, or None when it is unset or empty.
+
+    Raises
+    ------
+    ValueError
+        When it is set to anything but a whole number >= 1 (named with its value).
+    """
+    raw = os.environ.get(WORKERS_ENV, "").strip()
+    if not raw:
+        return None
+    try:
+        n = int(raw)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise ValueError(f"environment variable {WORKERS_ENV} = {raw!r}: must be a whole number of processes >= 1")
+    return n
+
+
+def local_workers(workers: int | None = None) -> int:
+    """Processes of a local pool: ``workers`` if given, else ``SWATH_FE_WORKERS``
+    (:func:`env_workers`), else the number of CPUs."""
+    if workers:
+        return max(1, int(workers))
+    return env_workers() or os.cpu_count() or 1
+
+
 def _watch_parent(parent_pid: int, period: float = 0.25) -> None:
     """Exit this worker as soon as its parent is gone (reparented: getppid changes)."""
     import time

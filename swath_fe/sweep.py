@@ -48,7 +48,6 @@ import itertools
 import json
 import logging
 import math
-import os
 import traceback
 import warnings
 from concurrent.futures import as_completed
@@ -60,7 +59,7 @@ import numpy as np
 from . import __version__
 from .files import atomic_path, write_text_atomic
 from .procpool import single_thread_blas
-from .procpool import process_pool
+from .procpool import local_workers, process_pool
 
 LOG = logging.getLogger(__name__)
 
@@ -514,7 +513,7 @@ def run_sweep(spec: SweepSpec, out_dir, *, workers: int | None = None, scheduler
                 for fut in das_completed(futs):
                     store(futs[fut], fut.result())
         else:
-            n = workers or os.cpu_count() or 1
+            n = local_workers(workers)
             if n == 1 or len(todo) == 1:
                 for k, v in todo:
                     store(k, evaluate_variant(v))

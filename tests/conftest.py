@@ -87,3 +87,13 @@ def twin_stl(tmp_path_factory):
     from helpers_cases import write_twin_stl
 
     return write_twin_stl(tmp_path_factory.mktemp("hull") / "twin.stl")
+
+
+def pytest_configure(config):
+    # Under pytest-xdist (make test: two workers on the 2-core machine) the other
+    # worker has the second core: a run's own pool of two beside it only adds its
+    # start-up (spawned processes that import the package; capytaine's alone is
+    # 1.7 s) and contention.  One process per run there, unless a test asks for
+    # more (workers=2, --workers 2) or the environment says otherwise.
+    if hasattr(config, "workerinput"):
+        os.environ.setdefault("SWATH_FE_WORKERS", "1")

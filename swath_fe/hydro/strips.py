@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..procpool import process_pool
+from ..procpool import env_workers, local_workers, process_pool
 from .section import Section
 from .solver import SectionSolution, solve
 
@@ -123,9 +123,9 @@ def default_workers(n_sections: int, n_omega: int, workers: int | None = None) -
     second to start, worth it only for many solutions (a few ms each).
     """
     if workers is None:
-        env = os.environ.get("SWATH_FE_WORKERS")
+        env = env_workers()
         big = n_sections * n_omega >= 400
-        workers = int(env) if env else (min(os.cpu_count() or 1, max(1, n_sections // 8)) if big else 1)
+        workers = env if env else (min(os.cpu_count() or 1, max(1, n_sections // 8)) if big else 1)
     return max(1, int(workers))
 
 
@@ -196,7 +196,7 @@ def solve_stations(
     todo = list(unique.items())
     if pool is not None and workers != 1 and len(todo) > 1:
         # the pool is running: any batch goes to it; workers sets only the chunk size
-        workers = int(workers) if workers else (os.cpu_count() or 1)
+        workers = local_workers(workers)
     else:
         pool = None
         workers = default_workers(len(todo), omega.size, workers)
