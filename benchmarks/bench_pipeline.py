@@ -19,6 +19,7 @@ Usage::
     .venv/bin/python benchmarks/bench_pipeline.py --no-baseline        # this tree only
     .venv/bin/python benchmarks/bench_pipeline.py --stages             # + a table per stage
     .venv/bin/python benchmarks/bench_pipeline.py --stages --workers 1
+    .venv/bin/python benchmarks/bench_pipeline.py --no-baseline --stages --config examples/swath4_oblique.toml
 
 ``--stages`` also times each stage of the run (the functions of
 :data:`STAGES`, wrapped where the pipeline calls them; a stage inside another
@@ -200,11 +201,11 @@ print(json.dumps({"wall": wall, "imports": t_import, "analysis": analysis,
 """
 
 
-def run_tree(tree: Path, out: Path, *, stages: bool = False, extra=()) -> dict:
+def run_tree(tree: Path, out: Path, *, stages: bool = False, extra=(), config: str = EXAMPLE) -> dict:
     env = dict(os.environ, PYTHONPATH=f"{tree}{os.pathsep}{tree / 'plugins'}")
-    cmd = [sys.executable, "-c", DRIVER, str(tree / EXAMPLE), str(out)]
+    cmd = [sys.executable, "-c", DRIVER, str(tree / config), str(out)]
     if stages:
-        cmd = [sys.executable, "-c", STAGE_DRIVER, str(tree / EXAMPLE), str(out), json.dumps(STAGES)]
+        cmd = [sys.executable, "-c", STAGE_DRIVER, str(tree / config), str(out), json.dumps(STAGES)]
     p = subprocess.run(cmd + list(extra), cwd=tree, env=env, capture_output=True, text=True)
     if p.returncode != 0:
         raise SystemExit(f"the run in {tree} failed:\n{p.stderr[-3000:]}")
@@ -232,6 +233,9 @@ def main(argv=None) -> int:
     ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--stages", action="store_true", help="also print wall, CPU and RSS per stage")
     ap.add_argument("--workers", type=int, help="passed to swath-fe run --workers")
+    ap.add_argument("--config", default=EXAMPLE,
+                    help=f"the run config, relative to the tree (default {EXAMPLE}; `make run` runs "
+                         "examples/swath4_oblique.toml)")
     args = ap.parse_args(argv)
     extra = [] if args.workers is None else ["--workers", str(args.workers)]
     trees = [("this tree", ROOT)]
@@ -246,7 +250,7 @@ def main(argv=None) -> int:
     try:
         for k in range(args.rounds):
             for label, tree in trees:
-                r = run_tree(tree, tmp / f"out_{k}_{len(rows)}", stages=args.stages, extra=extra)
+                r = run_tree(tree, tmp / f"out_{k}_{len(rows)}", stages=args.stages, extra=extra, config=args.config)
                 rows.append((k + 1, label, r))
                 print(f"round {k + 1} {label}: {r['wall']:.1f} s", file=sys.stderr)
     finally:
@@ -254,7 +258,7 @@ def main(argv=None) -> int:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(base)], check=False)
         subprocess.run(["rm", "-rf", str(tmp)], check=False)
     print()
-    print(f"{'swath-fe run ' + EXAMPLE:<34}{'round':>6}{'wall [s]':>10}{'analysis [s]':>14}{'run/analysis':>14}"
+    print(f"{'swath-fe run ' + args.config:<34}{'round':>6}{'wall [s]':>10}{'analysis [s]':>14}{'run/analysis':>14}"
           f"{'imports [s]':>12}{'CPU main [s]':>14}{'CPU workers [s]':>17}{'RSS main [MB]':>15}"
           f"{'RSS worker [MB]':>17}{'files':>7}")
     for k, label, r in rows:

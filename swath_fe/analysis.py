@@ -385,6 +385,64 @@ class Analysis:
             out = FrequencyResponse(w.copy(), model, damped, mot, loads, False)
         return self._at_cache.put(key, out)
 
+    def at_headings(self, omega, headings) -> dict:
+        """:meth:`at` of the strip model at several headings and the same frequencies, solved together.
+
+        Off the grid, :meth:`at` at each heading solves the stations' radiation
+        problems at ``omega`` again and each heading's section problems on their
+        own.  Here the radiation problems are solved once and the headings'
+        section problems together (:func:`swath_fe.headings.solve_oblique_problems`:
+        the headings that share a section's matrices, one |cos beta| of the exact
+        problem or every heading of the strip approximation, in one solve), so
+        five headings cost about what two did.  Each answer equals :meth:`at` at
+        its heading bitwise, and goes into the same cache.
+
+        Parameters
+        ----------
+        omega : float or (n,) float, rad/s
+            Finite, > 0.
+        headings : sequence of float, deg
+            Headings of the analysis (:attr:`headings`).
+
+        Returns
+        -------
+        dict {heading (float, deg): FrequencyResponse}, in the order of ``headings``
+        """
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+        bs = [float(b) for b in headings]
+        todo = []
+        for b in bs:
+            if b == 90.0:
+                on_grid = _grid_points(np.asarray(self.omega, dtype=float), w)[1]
+                key = ("strip", w.tobytes())
+            else:
+                r = self.heading(b)  # a heading of the analysis, or ValueError naming them
+                on_grid = _grid_points(np.asarray(r.motions.omega, dtype=float), w)[1]
+                key = ("strip", w.tobytes(), b)
+            if not on_grid and self._at_cache.get(key) is None and b not in todo:
+                todo.append(b)
+        if len(todo) > 1:
+            from .headings import heading_strips, solve_oblique_problems, solve_oblique_sections
+
+            st = self.settings
+            LOG.info("re-solving %d stations at %d frequencies off the analysis grid, headings %s deg",
+                     len(self.stations), w.size, ", ".join(f"{b:g}" for b in todo))
+            sections = _sections(self.stations, st.n_panels)
+            undamped = _solve(self.stations, sections, w, st, None)
+            shared = solve_oblique_problems(sections, w, [b for b in todo if b != 90.0], st)
+            for b in todo:
+                if b == 90.0:
+                    damped, mot, loads = _strip_response(undamped, self.mass, st, self.hydrostatics)
+                    key = ("strip", w.tobytes())
+                else:
+                    sb = heading_strips(undamped, sections, solve_oblique_sections(sections, w, b, st, shared=shared))
+                    damped, mot, loads = _strip_response(sb, self.mass, st, self.hydrostatics)
+                    key = ("strip", w.tobytes(), b)
+                self._at_cache.put(key, FrequencyResponse(w.copy(), "strip", damped, mot, loads, False))
+        return {b: self.at(w, heading=b) for b in bs}
+
     def _at_heading(self, w, beta) -> FrequencyResponse:
         """:meth:`at` of the strip model at an oblique heading ``beta`` (deg)."""
         from .headings import heading_strips, solve_oblique_sections

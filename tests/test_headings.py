@@ -218,6 +218,37 @@ def test_at_a_heading_on_and_off_the_grid(twin_analysis):
         response_model(a, "strip", heading=45.0)
 
 
+def test_at_several_headings_together_equals_each_heading_alone(twin_analysis):
+    """Analysis.at_headings (the radiation problems once, the headings' section problems together)
+    gives, off the grid, what Analysis.at gives at each heading on its own: bitwise, since the same
+    solver runs on the same canonical problems (150 deg is 30 deg's, 180 deg is 0 deg's); the answers
+    go into at's cache, and a heading the analysis lacks is refused by name."""
+    from dataclasses import replace
+
+    a = replace(twin_analysis)  # the same results, an empty at cache
+    alone = replace(twin_analysis)
+    w = np.array([0.71, 1.23])  # off the grid
+    hs = (0.0, 30.0, 90.0, 150.0, 180.0)
+    together = a.at_headings(w, hs)
+    assert list(together) == list(hs)
+    for b in hs:
+        one = alone.at(w, heading=b)
+        got = together[b]
+        assert not got.on_grid and a.at(w, heading=b) is got
+        for comp in ("Mpitch", "Myaw"):
+            np.testing.assert_array_equal(got.loads.global_total(comp), one.loads.global_total(comp))
+        for comp in ("M", "V2", "V3"):
+            np.testing.assert_array_equal(got.loads.total(MID, comp), one.loads.total(MID, comp))
+        for m in ("sway", "heave", "roll", "pitch", "yaw"):
+            np.testing.assert_array_equal(got.motions[m], one.motions[m])
+    # the oblique headings carry loads that beam seas do not: the comparison is not of zeros
+    assert np.abs(together[30.0].loads.global_total("Mpitch")).max() > 0
+    on = a.at_headings(a.omega[:2], (30.0,))
+    assert on[30.0].on_grid
+    with pytest.raises(ValueError, match=r"heading 45\.0 deg was not computed"):
+        a.at_headings(w, (30.0, 45.0))
+
+
 def test_adapted_grid_headings_on_the_base_grid(twin_stl, tmp_path):
     """With the adaptive grid the headings are solved on its base grid (a subset of the adapted one),
     and the beam sea's entry is the analysis at those points."""

@@ -211,12 +211,13 @@ def heading_peak_table(analysis, a3: Analysis3D, *, cut: str = "crossdeck_midpoi
         return loads.global_total(comp) if comp in ("V1", "Mpitch", "Myaw") else loads.total(cut, comp)
 
     rows: list = []
-    for beta in hr.headings:
-        if float(beta) not in heads_3d:
-            continue
+    both = [float(beta) for beta in hr.headings if float(beta) in heads_3d]
+    # the strip model solved exactly at the 3D frequencies, every heading in one go
+    ats = analysis.at_headings(a3.omega, both) if both else {}
+    for beta in both:
         r = hr.heading(beta)
         r3 = a3.heading(beta)
-        at = analysis.at(a3.omega, heading=beta)
+        at = ats[beta]
         lam_s = wavelength(r.motions.omega, g) / b
         # the heading's own gap spikes (the beam sea's bands moved with the heading) are not peaks
         off = ~analysis.gap_spike_mask(r.motions.omega, heading=beta)
