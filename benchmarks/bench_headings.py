@@ -8,8 +8,12 @@ approximation, whose headings share the sections' 2D matrices), back to back
 in this process, and prints the wall and CPU time of each and their ratio to
 the beam-sea run (the issue asks for at most 1.5).
 
-Usage: python benchmarks/bench_headings.py [--stations N] [--quick]
+Usage: python benchmarks/bench_headings.py [--stations N] [--quick] [--floor]
   --quick: 12 stations and the base grid without adaptation (a smoke run)
+  --floor: where the exact problem's cost lies, in one process (workers = 1, after a
+           warm-up run): the seven headings exact, then again with its correction
+           C = G_k - G_2D(m0) replaced by zeros (a timing floor only: those results
+           are not the long-cylinder problem's), and under the strip approximation
 """
 
 from __future__ import annotations
@@ -64,7 +68,11 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--models", nargs="+", default=["exact", "strip"], choices=["exact", "strip"],
                     help="oblique_model values to time at seven headings (default both)")
+    ap.add_argument("--floor", action="store_true",
+                    help="time the exact headings with their correction term free (in one process)")
     args = ap.parse_args()
+    if args.floor:
+        return floor(args)
     from swath_fe.analysis import analyse
     from swath_fe.config import load_config
     from swath_fe.procpool import single_thread_blas
@@ -101,6 +109,53 @@ def main() -> None:
                 continue
             print(f"| {b:g} | " + " | ".join(_ratio(peaks["strip"][b][n], peaks["exact"][b][n],
                                                     max(r[n] for r in peaks["exact"].values())) for n in LOADS) + " |")
+
+class _FreeCorrection:
+    """Stands in for swath_fe.hydro.oblique._CorrectionIntegrals with zero matrices: the exact
+    problem's cost without its correction C (what the section matrices at m0, their factorisation and
+    everything downstream cost; a timing floor, not a result)."""
+
+    def __init__(self, field, src, nb, cos_beta, method):
+        self.m, self.n, self.nb = field.shape[0], src.n, nb
+        self.plan = type("Plan", (), {"n": 1})()
+
+    def matrices(self, K, m0):
+        return (np.zeros((len(K), self.m, self.n), dtype=complex), np.zeros((len(K), self.m, self.nb), dtype=complex))
+
+
+def floor(args) -> None:
+    """--floor: see the module docstring."""
+    import swath_fe.hydro.oblique as oblique
+    from swath_fe.analysis import analyse
+    from swath_fe.config import load_config
+    from swath_fe.procpool import single_thread_blas
+
+    cfg = load_config(ROOT / "examples" / "swath4.toml")
+    kw = dict(workers=1)
+    if args.quick:
+        kw.update(n_stations=12, adapt=False)
+    if args.stations:
+        kw["n_stations"] = args.stations
+    hull, mass = cfg.hull(), cfg.mass()
+    with single_thread_blas():
+        def run(hs, model="exact"):
+            return _timed(lambda: analyse(hull, cfg.settings(headings=hs, oblique_model=model, **kw), mass))[1:]
+
+        run((90.0,))  # warm-up: the first analysis in a process pays its lazy imports and tables
+        w1, c1 = run((90.0,))
+        print(f"90 alone (one process, warm): wall {w1:.1f} s, CPU {c1:.1f} s", flush=True)
+        rows = [("7 headings, exact", run(SEVEN))]
+        real = oblique._CorrectionIntegrals
+        oblique._CorrectionIntegrals = _FreeCorrection
+        try:
+            rows.append(("7 headings, exact with C = 0 (timing floor)", run(SEVEN)))
+        finally:
+            oblique._CorrectionIntegrals = real
+        rows.append(("7 headings, strip approximation", run(SEVEN, "strip")))
+        for label, (w, c) in rows:
+            print(f"{label:<46s} wall {w:6.1f} s  CPU {c:6.1f} s  / 90 alone: wall {w / w1:.2f}, CPU {c / c1:.2f}",
+                  flush=True)
+
 
 if __name__ == "__main__":
     main()
