@@ -14,8 +14,9 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(VENV)/bin/swath-fe run examples/swath4_oblique.toml --out out/swath4
 
-# Two pytest workers, a test module each (its module fixtures built once): on the 2-core
-# machine the default suite took 6 min 16 s against 11 min 4 s in one process.
+# Two pytest workers, a test module each (its module fixtures built once), each run in the
+# tests on one process (tests/conftest.py): on the 2-core machine the default suite took
+# 4 min 31 s in a fresh clone (11 min 4 s in one process, 6 min 12 s before runs took one).
 test: $(STAMP)
 	$(PY) -m pytest -m "not slow" -n 2 --dist loadfile
 
