@@ -61,7 +61,7 @@ from .hydro.resonance import Resonance, find_resonances
 from .gap_bands import band_mask, find_gap_bands
 from .hydro.strips import StripSolution, default_workers, section_key, solve_stations
 from .caching import BoundedCache
-from .procpool import process_pool
+from .procpool import process_pool, release_free_memory
 from .conventions import COMPONENTS, DEFAULT_HEADINGS, frequency_of_wavelength, wavelength
 from .validators import headings as check_headings
 from .cut_loads import Cut, CutLoads, cut_loads
@@ -985,6 +985,7 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
         ship, mot, loads = _downstream(stations, strips, settings, mass_cfg, hydro, source)
         mot2, loads2 = _model_2d(stations, strips, ship, hydro, mid, settings)
         state = {"strips": strips, "ship": ship, "mot": mot, "loads": loads, "mot2": mot2, "loads2": loads2}
+        del strips  # state holds the grid's solutions: each pass of the adaptive grid replaces them
 
         def add(new) -> bool:
             """Solve the new frequencies (those not on the grid yet) and redo the
@@ -995,9 +996,14 @@ def analyse(hull: Hull, settings: AnalysisSettings, mass_cfg: MassConfig, *, sou
             if new.size == 0:
                 return False
             st = state["strips"].merged(_solve(stations, sections, new, settings, callback, pool=pool))
+            # the previous grid's solutions go now, before the downstream stage builds its damped copy of
+            # these: the merge, the copy and the old grid together had made the analysis' peak memory
+            state["strips"] = st
+            release_free_memory()
             sh, m, ld = _downstream(stations, st, settings, mass_cfg, hydro, source, ship=state["ship"])
             m2, ld2 = _model_2d(stations, st, sh, hydro, mid, settings)
             state.update(strips=st, ship=sh, mot=m, loads=ld, mot2=m2, loads2=ld2)
+            release_free_memory()  # the downstream stage's damped copy
             return True
 
         def all_motion_resonances():

@@ -40,6 +40,7 @@ from swath_fe import __version__
 from swath_fe import files as _files
 from swath_fe.files import schema_path, sha256_file
 from swath_fe.conventions import COMPONENTS, HEADING_CONVENTION
+from swath_fe.procpool import release_free_memory  # noqa: F401 (the pipeline's stages call it)
 from swath_fe.conventions import STANDARD_CUTS as LOCATIONS
 from swath_fe.response_models import response_model
 
@@ -882,24 +883,6 @@ def design_frequencies(analysis, config, *, backend_3d: bool) -> list:
         return [design_frequency(analysis, cut=cut, component=comp, model=lc.get("model", "strip")).omega]
 
 
-def release_free_memory() -> None:
-    """Hand the heap's free pages back to the system (glibc ``malloc_trim``;
-    a no-op elsewhere).  Called between stages: glibc keeps the space its heap
-    has freed, and the analysis leaves much of it (SWATH 4: 954 MB resident
-    after ``analyse``, of which this returns 432 MB, in ~10 ms), under every
-    later stage's temporaries (the run's peak had been 1.13 GB, while the
-    databases were written).  A fixed mmap threshold that returns such blocks
-    as they are freed did as well for memory but cost 2.9 s more system CPU
-    (page faults) in the analysis.  Nothing is computed differently."""
-    import ctypes
-    import sys
-
-    if not sys.platform.startswith("linux"):
-        return
-    with contextlib.suppress(OSError, AttributeError):
-        ctypes.CDLL("libc.so.6").malloc_trim(0)
-
-
 def run_3d(config, analysis, mass, *, scheduler: str | None = None, dask_workers: int | None = None,
            progress: Callable | None = None, prefetch=None):
     """The 3D backend (:mod:`swath_fe.hydro3d`) beside the strip analysis: its
@@ -1114,8 +1097,10 @@ def _run_locked(config, out_dir, *, overrides, inputs, progress, scheduler, dask
             load_cases = load_case_stage(analysis, config, stage, inputs.sea_states, target=inputs.target,
                                          analysis_3d=a3 if inputs.settings.backend == "capytaine" else None,
                                          long_term=long_term_result)
+            release_free_memory()  # the stage's sea-state linearisations and the mapping's temporaries
             check_interrupt()
             statistics = summary_statistics(analysis, inputs.sea_states)
+            release_free_memory()
             # out_dir=stage: the manifest and the config are named relative to the
             # summary's directory (the stage is out_dir's sibling: the same relative paths)
             doc = build_summary(analysis, config, sea_states=inputs.sea_states, load_cases=load_cases,
@@ -1147,6 +1132,7 @@ def _run_locked(config, out_dir, *, overrides, inputs, progress, scheduler, dask
             results_file.write_results_hdf5(analysis, stage / "results.h5",
                                             source=relative_input_path(config.path, out_dir),
                                             long_term=long_term_result)
+            release_free_memory()  # the summary's and the report sections' temporaries, before the databases'
             check_interrupt()
             write_databases(analysis, a3, stage, source=relative_input_path(config.path, out_dir))
             check_interrupt()

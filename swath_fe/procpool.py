@@ -1,4 +1,5 @@
-"""Process pools whose workers run single-threaded BLAS and never outlive the run.
+"""Process pools whose workers run single-threaded BLAS and never outlive the run,
+and the process's own freed memory handed back (:func:`release_free_memory`).
 
 Ground floor of the package: imports nothing of swath_fe.  The strip solver's
 section pool, the sweep's local pool and the 3D backend's frequency pool all use
@@ -152,3 +153,21 @@ def process_pool(max_workers: int):
             stop_pool(pool)
             raise
         pool.shutdown(wait=True)
+
+
+def release_free_memory() -> None:
+    """Hand the heap's free pages back to the system (glibc ``malloc_trim``;
+    a no-op elsewhere).  Called between the pipeline's stages and between the
+    passes of the analysis' adaptive grid: glibc keeps the space its heap has
+    freed (SWATH 4: 954 MB resident after ``analyse``, of which this returned
+    432 MB, in ~10 ms), under every later temporary (the run's peak had been
+    1.13 GB, while the databases were written).  A fixed mmap threshold that returns such blocks
+    as they are freed did as well for memory but cost 2.9 s more system CPU
+    (page faults) in the analysis.  Nothing is computed differently."""
+    import ctypes
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
