@@ -40,7 +40,7 @@ from swath_fe import __version__
 from swath_fe import files as _files
 from swath_fe.files import schema_path, sha256_file
 from swath_fe.conventions import COMPONENTS, HEADING_CONVENTION
-from swath_fe.procpool import release_free_memory  # noqa: F401 (the pipeline's stages call it)
+from swath_fe.procpool import release_free_memory
 from swath_fe.conventions import STANDARD_CUTS as LOCATIONS
 from swath_fe.response_models import response_model
 
