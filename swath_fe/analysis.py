@@ -235,6 +235,19 @@ def check_model(model: str) -> str:
     return model
 
 
+def _at_frequencies(omega) -> np.ndarray:
+    """(n,) float: :meth:`Analysis.at`'s frequencies, checked (finite, > 0, 1-D, not empty)."""
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+    return w
+
+
+def _at_key(model: str, w: np.ndarray, beta: float) -> tuple:
+    """The cache key of :meth:`Analysis.at`: the model, the exact bits of ``w`` and an oblique heading."""
+    return (model, w.tobytes()) if beta == 90.0 else (model, w.tobytes(), beta)
+
+
 def _grid_points(grid: np.ndarray, w: np.ndarray):
     """(indices of the nearest grid points, whether all of w are on the grid)."""
     idx = np.searchsorted(grid, w).clip(0, grid.size - 1)
@@ -348,42 +361,43 @@ class Analysis:
             Shared by equal requests: do not modify its arrays.
         """
         check_model(model)
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
-        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
-            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+        w = _at_frequencies(omega)
         beta = float(heading)
         if beta != 90.0:
             if model != "strip":
                 raise ValueError(f"the {model!r} model is a beam-sea model (heading 90 deg), asked for {heading!r} deg")
             self.heading(beta)  # a heading of the analysis, or ValueError naming them
-        key = (model, w.tobytes()) if beta == 90.0 else (model, w.tobytes(), beta)
+        key = _at_key(model, w, beta)
         hit = self._at_cache.get(key)
         if hit is not None:
             return hit
         if beta != 90.0:
             return self._at_cache.put(key, self._at_heading(w, beta))
+        return self._at_cache.put(key, self._at_beam(w, model))
+
+    def _at_beam(self, w, model: str, undamped=None) -> FrequencyResponse:
+        """:meth:`at` in beam seas; ``undamped``: the stations' solutions at ``w`` when solved already."""
         pick, on_grid = _grid_points(np.asarray(self.omega, dtype=float), w)
         if on_grid:
             mot = self.motions if model == "strip" else self.motions_2d
             loads = self.loads if model == "strip" else self.loads_2d
-            out = FrequencyResponse(w.copy(), model, self.strips.take(pick), mot.take(pick, w),
-                                    loads.take(pick, w), True)
-        else:
-            st, hydro, ship = self.settings, self.hydrostatics, self.mass
+            return FrequencyResponse(w.copy(), model, self.strips.take(pick), mot.take(pick, w),
+                                     loads.take(pick, w), True)
+        st, hydro, ship = self.settings, self.hydrostatics, self.mass
+        if undamped is None:
             LOG.info("re-solving %d stations at %d frequencies off the analysis grid", len(self.stations), w.size)
             undamped = _solve(self.stations, _sections(self.stations, st.n_panels), w, st, None)
-            # the same models as the analysis: viscous roll damping linearised
-            # at the reference amplitude (per frequency, so on- and off-grid
-            # agree), and the 2D model's midship section with the ship's mass
-            # and restoring
-            if model == "strip":
-                damped, mot, loads = _strip_response(undamped, ship, st, hydro)
-            else:
-                mid = self.midship if self.midship is not None and self.midship >= 0 else self.representative
-                mot, loads, _, _ = model_2d(self.stations, undamped, ship, hydro, mid, st)
-                damped, _, _ = damp_strip(undamped, ship, st.roll_damping, volume_zb=hydro.volume * hydro.vcb)
-            out = FrequencyResponse(w.copy(), model, damped, mot, loads, False)
-        return self._at_cache.put(key, out)
+        # the same models as the analysis: viscous roll damping linearised
+        # at the reference amplitude (per frequency, so on- and off-grid
+        # agree), and the 2D model's midship section with the ship's mass
+        # and restoring
+        if model == "strip":
+            damped, mot, loads = _strip_response(undamped, ship, st, hydro)
+        else:
+            mid = self.midship if self.midship is not None and self.midship >= 0 else self.representative
+            mot, loads, _, _ = model_2d(self.stations, undamped, ship, hydro, mid, st)
+            damped, _, _ = damp_strip(undamped, ship, st.roll_damping, volume_zb=hydro.volume * hydro.vcb)
+        return FrequencyResponse(w.copy(), model, damped, mot, loads, False)
 
     def at_headings(self, omega, headings) -> dict:
         """:meth:`at` of the strip model at several headings and the same frequencies, solved together.
@@ -408,23 +422,16 @@ class Analysis:
         -------
         dict {heading (float, deg): FrequencyResponse}, in the order of ``headings``
         """
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
-        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
-            raise ValueError(f"omega must be a non-empty 1-D array of finite frequencies > 0 rad/s, got {omega!r}")
+        w = _at_frequencies(omega)
         bs = [float(b) for b in headings]
         todo = []
         for b in bs:
-            if b == 90.0:
-                on_grid = _grid_points(np.asarray(self.omega, dtype=float), w)[1]
-                key = ("strip", w.tobytes())
-            else:
-                r = self.heading(b)  # a heading of the analysis, or ValueError naming them
-                on_grid = _grid_points(np.asarray(r.motions.omega, dtype=float), w)[1]
-                key = ("strip", w.tobytes(), b)
-            if not on_grid and self._at_cache.get(key) is None and b not in todo:
+            grid = self.omega if b == 90.0 else self.heading(b).motions.omega  # heading(): ValueError naming them
+            on_grid = _grid_points(np.asarray(grid, dtype=float), w)[1]
+            if not on_grid and self._at_cache.get(_at_key("strip", w, b)) is None and b not in todo:
                 todo.append(b)
         if len(todo) > 1:
-            from .headings import heading_strips, solve_oblique_problems, solve_oblique_sections
+            from .headings import solve_oblique_problems
 
             st = self.settings
             LOG.info("re-solving %d stations at %d frequencies off the analysis grid, headings %s deg",
@@ -433,18 +440,14 @@ class Analysis:
             undamped = _solve(self.stations, sections, w, st, None)
             shared = solve_oblique_problems(sections, w, [b for b in todo if b != 90.0], st)
             for b in todo:
-                if b == 90.0:
-                    damped, mot, loads = _strip_response(undamped, self.mass, st, self.hydrostatics)
-                    key = ("strip", w.tobytes())
-                else:
-                    sb = heading_strips(undamped, sections, solve_oblique_sections(sections, w, b, st, shared=shared))
-                    damped, mot, loads = _strip_response(sb, self.mass, st, self.hydrostatics)
-                    key = ("strip", w.tobytes(), b)
-                self._at_cache.put(key, FrequencyResponse(w.copy(), "strip", damped, mot, loads, False))
+                out = self._at_beam(w, "strip", undamped) if b == 90.0 else \
+                    self._at_heading(w, b, solved=(sections, undamped, shared))
+                self._at_cache.put(_at_key("strip", w, b), out)
         return {b: self.at(w, heading=b) for b in bs}
 
-    def _at_heading(self, w, beta) -> FrequencyResponse:
-        """:meth:`at` of the strip model at an oblique heading ``beta`` (deg)."""
+    def _at_heading(self, w, beta, solved=None) -> FrequencyResponse:
+        """:meth:`at` of the strip model at an oblique heading ``beta`` (deg); ``solved``: (sections,
+        the stations' solutions at ``w``, solve_oblique_problems' dict) when solved already."""
         from .headings import heading_strips, solve_oblique_sections
 
         r = self.heading(beta)
@@ -453,11 +456,13 @@ class Analysis:
             return FrequencyResponse(w.copy(), "strip", r.strips.take(pick), r.motions.take(pick, w),
                                      r.loads.take(pick, w), True)
         st = self.settings
-        LOG.info("re-solving %d stations at %d frequencies off the analysis grid, heading %g deg",
-                 len(self.stations), w.size, beta)
-        sections = _sections(self.stations, st.n_panels)
-        undamped = _solve(self.stations, sections, w, st, None)
-        sb = heading_strips(undamped, sections, solve_oblique_sections(sections, w, beta, st))
+        if solved is None:
+            LOG.info("re-solving %d stations at %d frequencies off the analysis grid, heading %g deg",
+                     len(self.stations), w.size, beta)
+            sections = _sections(self.stations, st.n_panels)
+            solved = (sections, _solve(self.stations, sections, w, st, None), None)
+        sections, undamped, shared = solved
+        sb = heading_strips(undamped, sections, solve_oblique_sections(sections, w, beta, st, shared=shared))
         damped, mot, loads = _strip_response(sb, self.mass, st, self.hydrostatics)
         return FrequencyResponse(w.copy(), "strip", damped, mot, loads, False)
 

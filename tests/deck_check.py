@@ -122,6 +122,17 @@ def deck_loads(inp: str | Path, *, ref=(0.0, 0.0, 0.0)) -> tuple[list[StepLoads]
     return out, {"nodes": nodes, "elements": elements}
 
 
+def ccx_step_reactions(ccx: str, deck: Path, *, timeout: float = 900) -> list[tuple[StepLoads, np.ndarray]]:
+    """ccx on the deck ``deck`` (a .inp, run in its directory), then per step, in order: the loads
+    its own cards state (:func:`deck_loads`) and ccx's total support reaction (3,) N."""
+    from swath_fe_plugins.calculix import read_ccx_reactions
+
+    reactions = read_ccx_reactions(run_ccx(ccx, deck.parent, deck.stem, timeout=timeout))
+    steps, _ = deck_loads(deck)
+    assert len(steps) == len(reactions), (len(steps), len(reactions))
+    return [(s, np.asarray(reactions[k], dtype=float)) for k, s in enumerate(steps, start=1)]
+
+
 def run_ccx(ccx: str, directory: Path, job: str, *, timeout: float = 900) -> Path:
     """Run ``ccx -i job`` in ``directory``; return the .dat path (asserts a clean finish)."""
     proc = subprocess.run([ccx, "-i", job], cwd=directory, capture_output=True, text=True, timeout=timeout,

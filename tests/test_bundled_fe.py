@@ -36,7 +36,7 @@ import numpy as np
 import pytest
 
 from conftest import ccx_or_skip, mystran_or_skip
-from deck_check import deck_loads, run_ccx
+from deck_check import ccx_step_reactions
 from test_exporters import _nastran_float, parse_bdf
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -118,16 +118,11 @@ def _trim_deck(src: Path, dst_dir: Path, keep_steps) -> Path:
 def _check_steps(ccx_exe, deck: Path, cases, reported, *, balanced: bool):
     """ccx on ``deck``; compare per step with the deck's own cards and ``reported``
     residuals (manifest); return rows (case, |P| N, reaction / |P|, error / |P|)."""
-    from swath_fe_plugins.calculix import read_ccx_reactions
-
-    dat = run_ccx(ccx_exe, deck.parent, deck.stem)
-    reactions = read_ccx_reactions(dat)
-    steps, _ = deck_loads(deck)
-    assert len(steps) == len(cases) == len(reactions)
+    pairs = ccx_step_reactions(ccx_exe, deck)
+    assert len(pairs) == len(cases)
     rows = []
-    for k, (case, st) in enumerate(zip(cases, steps), start=1):
+    for case, (st, R) in zip(cases, pairs):
         P = float(np.linalg.norm(st.pressure_force))
-        R = reactions[k]
         res = np.asarray(reported[case]["residual_force"])
         # the deck states the reported loads (independent integration of its cards) ...
         assert np.allclose(st.force, res, rtol=0, atol=1e-7 * P), (case, st.force, res)

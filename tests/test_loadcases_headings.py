@@ -432,10 +432,9 @@ def test_bundled_pitch_connecting_moment_cases_run_in_ccx_with_vanishing_reactio
     import shutil
 
     from conftest import ccx_or_skip
-    from deck_check import deck_loads, run_ccx
+    from deck_check import ccx_step_reactions
     from swath_fe.config import load_config
     from swath_fe.pipeline import load_case_stage
-    from swath_fe_plugins.calculix import read_ccx_reactions
 
     ccx = ccx_or_skip()
     root = Path(__file__).resolve().parents[1] / "examples"
@@ -464,14 +463,12 @@ def test_bundled_pitch_connecting_moment_cases_run_in_ccx_with_vanishing_reactio
     deck = tmp_path / "out" / "loadcases" / "swath4.inp"
     # the deck names each step's heading
     assert "** step 1: case design_Mpitch_b045, heading 45 deg" in deck.read_text()
-    dat = run_ccx(ccx, deck.parent, deck.stem)
-    reactions = read_ccx_reactions(dat)
-    steps, _ = deck_loads(deck)
-    assert len(steps) == len(names) == len(reactions)
+    pairs = ccx_step_reactions(ccx, deck)
+    assert len(pairs) == len(names)
     worst = 0.0
-    for k, (name, s) in enumerate(zip(names, steps), start=1):
+    for name, (s, R) in zip(names, pairs):
         P = float(np.linalg.norm(s.pressure_force))
-        err = float(np.linalg.norm(np.asarray(reactions[k]) + s.force)) / P
+        err = float(np.linalg.norm(R + s.force)) / P
         print(f"ccx step {name:24s} heading {heads[name]:4.0f} |P| {P:.4g} N  |R + F|/|P| {err:.2e}")
         worst = max(worst, err)
     assert worst < 1e-6

@@ -331,16 +331,13 @@ def test_long_term_design_cases_balance_in_ccx(lt_run, tmp_path):
     import shutil
 
     from conftest import ccx_or_skip
-    from deck_check import deck_loads, run_ccx
-    from swath_fe_plugins.calculix import read_ccx_reactions
+    from deck_check import ccx_step_reactions
 
     ccx = ccx_or_skip()
     shutil.copytree(lt_run.out_dir / "loadcases", tmp_path / "lc")
     deck = tmp_path / "lc" / "twin.inp"
-    dat = run_ccx(ccx, deck.parent, deck.stem)
-    reactions = read_ccx_reactions(dat)
-    steps, _ = deck_loads(deck)
-    assert len(steps) == len(reactions) >= 2
+    pairs = ccx_step_reactions(ccx, deck)
+    assert len(pairs) >= 2
     # the hull-mesh target loads its support nodes: ccx's RF there contains that load,
     # which the deck's header records per case (reaction = RF - load)
     text = deck.read_text()
@@ -351,13 +348,13 @@ def test_long_term_design_cases_balance_in_ccx(lt_run, tmp_path):
             name, vals = line.lstrip("* ").split(":", 1)
             at_supports[name.strip()] = np.array([float(v) for v in vals.split(",")])
     names = [ln.split("case ", 1)[1].strip() for ln in text.splitlines() if ln.startswith("** step ")]
-    assert len(names) == len(steps)
+    assert len(names) == len(pairs)
     worst = 0.0
-    for k, (st, name) in enumerate(zip(steps, names), start=1):
+    for (st, reaction), name in zip(pairs, names):
         P = float(np.linalg.norm(st.pressure_force))
-        R = reactions[k] - at_supports.get(name, 0.0)
+        R = reaction - at_supports.get(name, 0.0)
         worst = max(worst, float(np.linalg.norm(R + st.force)) / P)
-    print(f"{len(steps)} long-term design-wave steps in ccx: max |R + F| / |P| = {worst:.2e}")
+    print(f"{len(pairs)} long-term design-wave steps in ccx: max |R + F| / |P| = {worst:.2e}")
     assert worst < 1e-6
 
 

@@ -84,17 +84,14 @@ def oblique_long_term_cases(a, cfg, lt, out: Path, *, component: str = "Mpitch",
 def ccx_residuals(ccx: str, deck: Path, names) -> list[tuple[str, float, float]]:
     """Per ccx step: (case, |P| N, |R + F| / |P|), R the support reactions, F the net load the deck's
     own cards state (tests/deck_check.py), P the pressure resultant."""
-    from deck_check import deck_loads, run_ccx
-    from swath_fe_plugins.calculix import read_ccx_reactions
+    from deck_check import ccx_step_reactions
 
-    dat = run_ccx(ccx, deck.parent, deck.stem)
-    reactions = read_ccx_reactions(dat)
-    steps, _ = deck_loads(deck)
-    assert len(steps) == len(names) == len(reactions)
+    pairs = ccx_step_reactions(ccx, deck)
+    assert len(pairs) == len(names)
     out = []
-    for k, (name, s) in enumerate(zip(names, steps), start=1):
+    for name, (s, R) in zip(names, pairs):
         P = float(np.linalg.norm(s.pressure_force))
-        out.append((name, P, float(np.linalg.norm(np.asarray(reactions[k]) + s.force)) / P))
+        out.append((name, P, float(np.linalg.norm(R + s.force)) / P))
     return out
 
 

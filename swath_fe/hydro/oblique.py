@@ -54,7 +54,8 @@ from ..validators import frequencies, positive
 from .green_oblique import METHODS, CorrectionPlan, section_wavenumbers
 from .section import PanelSet, Section
 from .richardson import extrapolate
-from .solver import POTENTIALS, Panels, SectionProblem, gap_damping_value, section_panels, solve_waves
+from .solver import (POTENTIALS, Panels, SectionProblem, gap_damping_value, incident_wave_conditions,
+                     section_panels, solve_waves)
 
 N_GAUSS = 2  # points per panel for the smooth correction C (2 -> 6 changes the forces by < 1.4e-6)
 _GX, _GW = np.polynomial.legendre.leggauss(N_GAUSS)
@@ -492,26 +493,21 @@ def solve_oblique_group(section: Section, omega, betas, *, rho: float = 1025.0, 
         c = -1j * g / om
         ekz = np.exp(K * z_h)
         zg = np.zeros(yg.shape, dtype=complex)
-        # Per heading: the incident potential at the gap points (z = 0), even
-        # and odd parts, and the diffraction potential's body condition
-        # -d phi_I / dn, with d/dn exp(K z + i ky y) = K (n3 + i sin(beta) n2) exp(...).
-        trig = [(K * s_b, np.cos(K * s_b * y_h), np.sin(K * s_b * y_h), s_b) for s_b in s_bs]
-        gI = [(c * np.cos(ky * yg), c * 1j * np.sin(ky * yg)) for ky, _, _, _ in trig]
+        # Per heading: the diffraction potential's body condition -d phi_I / dn and the incident
+        # potential at the gap points (z = 0), even and odd parts on a mirrored section
+        inc = [incident_wave_conditions(c, K, ekz, y_h, n2h, n3h, yg, 1.0, s_b, mirror=mirror) for s_b in s_bs]
         if not mirror:
-            dI = [c * K * ekz * (cosy + 1j * siny) * (n3h + 1j * s_b * n2h) for _, cosy, siny, s_b in trig]
-            V = np.stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h] + [-d for d in dI], axis=-1)
-            x, xg, sg = _solve(prob, mats[0], K, V, np.stack([zg, zg, zg] + [e + o for e, o in gI], axis=-1))
+            V = np.stack([-1j * om * n2h, -1j * om * n3h, -1j * om * n4h] + [v for ((v, _),) in inc], axis=-1)
+            x, xg, sg = _solve(prob, mats[0], K, V, np.stack([zg, zg, zg] + [gv for ((_, gv),) in inc], axis=-1))
             phi_rad[iw] = x[:, :3].T
             phi_dif[:, iw] = x[:, 3:].T
             phi_gap[:, iw], sigma[:, iw] = xg[:, 3:].T, sg[:, 3:].T
         else:
-            dIe = [c * K * ekz * (n3h * cosy - s_b * n2h * siny) for _, cosy, siny, s_b in trig]
-            dIo = [c * K * ekz * (1j * n3h * siny + 1j * s_b * n2h * cosy) for _, cosy, siny, s_b in trig]
-            xe, ge, se = _solve(prob, mats[0], K, np.stack([-1j * om * n3h] + [-d for d in dIe], axis=-1),
-                                np.stack([zg] + [e for e, _ in gI], axis=-1))
-            xo, go, so = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h] + [-d for d in dIo],
+            xe, ge, se = _solve(prob, mats[0], K, np.stack([-1j * om * n3h] + [e[0] for e, _ in inc], axis=-1),
+                                np.stack([zg] + [e[1] for e, _ in inc], axis=-1))
+            xo, go, so = _solve(prob, mats[1], K, np.stack([-1j * om * n2h, -1j * om * n4h] + [o[0] for _, o in inc],
                                                            axis=-1),
-                                np.stack([zg, zg] + [o for _, o in gI], axis=-1))
+                                np.stack([zg, zg] + [o[1] for _, o in inc], axis=-1))
             sigma[:, iw, :nl], sigma[:, iw, nl:] = (se[:, 1:] + so[:, 2:]).T, (se[:, 1:] - so[:, 2:]).T
             phi_gap[:, iw, :ng], phi_gap[:, iw, ng:] = (ge[:, 1:] + go[:, 2:]).T, (ge[:, 1:] - go[:, 2:]).T
             phi_rad[iw, 1, :nb], phi_rad[iw, 1, nb:] = xe[:, 0], xe[:, 0]

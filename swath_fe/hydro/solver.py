@@ -841,6 +841,27 @@ def _solve_level(section: Section, w, rho, g, irregular_removal, eps, formulatio
     ), waves
 
 
+def incident_wave_conditions(c, K, ekz, y, n2, n3, gy, ekg, s, *, mirror: bool):
+    """Right-hand sides of the diffraction problem of the incident wave phi_I = c exp(K z + i K s y).
+
+    ``s`` = sin beta (the section-plane wave of heading beta; 1 is the beam sea toward +y), ``c`` =
+    -i g / omega.  The body condition is -d phi_I / dn at the body panels (midpoints ``y``, normals
+    ``n2``, ``n3``, ``ekz`` = exp(K z) there); the gap lid takes phi_I itself (``gy``, ``ekg`` = exp(K z)
+    there).  Arguments broadcast (a scalar K and (n,) panels, or (n_k, 1) and (n_k, n)).
+
+    Returns
+    -------
+    ((V, G),) for a section without mirror symmetry, or ((V_even, G_even), (V_odd, G_odd)) on the half
+    panels of one mirrored about y = 0.
+    """
+    ky = s * K
+    if not mirror:
+        return ((-(c * K * ekz * np.exp(1j * ky * y) * (n3 + 1j * s * n2)), c * ekg * np.exp(1j * ky * gy)),)
+    cosy, siny = np.cos(ky * y), np.sin(ky * y)
+    return ((-(c * K * ekz * (n3 * cosy - s * n2 * siny)), c * ekg * np.cos(ky * gy)),
+            (-(c * K * ekz * (1j * n3 * siny + 1j * s * n2 * cosy)), c * ekg * 1j * np.sin(ky * gy)))
+
+
 def _extra_waves(prob: SectionProblem, mats, K, c, K1, ekz, gap_pts, sines, E, Em, mirror):
     """The diffraction problems of the incident waves exp(K z + i K s y), s in
     ``sines``, on one frequency batch's matrices: the potential on the whole
@@ -849,21 +870,17 @@ def _extra_waves(prob: SectionProblem, mats, K, c, K1, ekz, gap_pts, sines, E, E
     y_h, z_h = prob.body.midpoints.T
     n2h, n3h = prob.body.normals.T
     ekg = np.exp(K1 * gap_pts[:, 1])
-    gy = gap_pts[:, 0]
+    parts = [incident_wave_conditions(c, K1, ekz, y_h, n2h, n3h, gap_pts[:, 0], ekg, s, mirror=mirror)
+             for s in sines]
+
+    def stacked(sym, k):  # (n_k, n, n_s): one column per incident wave
+        return np.stack([p[sym][k] for p in parts], axis=-1)
+
     if not mirror:
-        V = np.stack([-(c * K1 * ekz * np.exp(1j * s * K1 * y_h) * (n3h + 1j * s * n2h)) for s in sines], axis=-1)
-        G = np.stack([c * ekg * np.exp(1j * s * K1 * gy) for s in sines], axis=-1)
-        ph, C = prob.solve_class(mats[0], K, 1.0, V, G, E, None)
+        ph, C = prob.solve_class(mats[0], K, 1.0, stacked(0, 0), stacked(0, 1), E, None)
         return np.moveaxis(ph, -1, 0), np.moveaxis(C, -1, 0)
-    Ve, Vo, Ge, Go = [], [], [], []
-    for s in sines:
-        cosy, siny = np.cos(s * K1 * y_h), np.sin(s * K1 * y_h)
-        Ve.append(-(c * K1 * ekz * (n3h * cosy - s * n2h * siny)))
-        Vo.append(-(c * K1 * ekz * (1j * n3h * siny + 1j * s * n2h * cosy)))
-        Ge.append(c * ekg * np.cos(s * K1 * gy))
-        Go.append(c * ekg * 1j * np.sin(s * K1 * gy))
-    pe, Ce = prob.solve_class(mats[0], K, 1.0, np.stack(Ve, axis=-1), np.stack(Ge, axis=-1), E, Em)
-    po, Co = prob.solve_class(mats[1], K, -1.0, np.stack(Vo, axis=-1), np.stack(Go, axis=-1), E, Em)
+    pe, Ce = prob.solve_class(mats[0], K, 1.0, stacked(0, 0), stacked(0, 1), E, Em)
+    po, Co = prob.solve_class(mats[1], K, -1.0, stacked(1, 0), stacked(1, 1), E, Em)
     ph = np.concatenate([pe + po, pe - po], axis=1)  # (n_k, 2 nb, n_s): half panels, then their images
     return np.moveaxis(ph, -1, 0), np.moveaxis(Ce + Co, -1, 0)
 
