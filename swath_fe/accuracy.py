@@ -90,7 +90,7 @@ def discretisation_errors(strips, ship, motions, loads, motions_2d, loads_2d, *,
         if settings is not None:
             # each level through the same models as the result (viscous roll
             # damping, the report's 2D model of model_2d)
-            sd, m, _ = damp_strip(st, ship, settings.roll_damping, volume_zb=volume_zb)
+            sd, m, _ = damp_strip(st, ship, settings.roll_damping, volume_zb=volume_zb, lazy=True)
             ld = cut_loads(sd.solutions, ship.sections, m, x=strips.x, dx=strips.dx, cuts=cuts)
             m2, ld2 = model_2d(stations, st, ship, hydro, rep, settings)[:2] if with_2d else (None, None)
         else:

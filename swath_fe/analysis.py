@@ -558,7 +558,7 @@ class Analysis:
             if hit is None:
                 hydro = self.hydrostatics
                 damped, mot, lin = damp_strip(r.strips_undamped, self.mass, cfg, volume_zb=hydro.volume * hydro.vcb,
-                                              spectrum_values=S)
+                                              spectrum_values=S, lazy=True)
                 loads = cut_loads(damped.solutions, self.mass.sections, mot, x=np.asarray(damped.x),
                                   dx=np.asarray(damped.dx), cuts=self.settings.cuts)
                 hit = self._sea_state_cache.put(key, (mot, loads, lin))
@@ -585,8 +585,10 @@ class Analysis:
                 from .roll_damping import strip_terms
 
                 self._sea_state_terms["strip"] = strip_terms(base, self.mass, volume_zb=vzb)
+            # lazy: cut_loads takes the damped sections one at a time (the sea state's
+            # damped pressures are never all held: 170 MB on SWATH 4)
             damped, mot, lin = damp_strip(base, self.mass, cfg, volume_zb=vzb, spectrum_values=S,
-                                          terms=self._sea_state_terms["strip"])
+                                          terms=self._sea_state_terms["strip"], lazy=True)
             x = np.asarray(base.x)
             dx = np.asarray(base.dx)
             loads = cut_loads(damped.solutions, self.mass.sections, mot, x=x, dx=dx, cuts=self.settings.cuts)

@@ -476,7 +476,10 @@ def cut_loads(solutions, masses, motions: Motions, *, x=None, dx=None, cuts=None
     -------
     CutLoads
     """
-    solutions = list(solutions)
+    if not hasattr(solutions, "__len__"):
+        solutions = list(solutions)
+    # a sequence stays one: each station is taken once, in turn (a lazy
+    # roll_damping.DampedStations then holds one station's pressures at a time)
     masses = list(masses)
     cuts = tuple(cuts) if cuts is not None else Cut.standard()
     if len(solutions) != len(masses):

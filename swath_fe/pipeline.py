@@ -1135,6 +1135,7 @@ def _run_locked(config, out_dir, *, overrides, inputs, progress, scheduler, dask
             release_free_memory()  # the summary's and the report sections' temporaries, before the databases'
             check_interrupt()
             write_databases(analysis, a3, stage, source=relative_input_path(config.path, out_dir))
+            release_free_memory()  # the databases' panel pressures, before the report's figures
             check_interrupt()
             report.write_report(analysis, stage / "report.html", summary=doc, design_case=load_cases.design_picture,
                                 title=f"swath-fe: {config.path.name}", extra_sections=extra_sections)

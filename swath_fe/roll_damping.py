@@ -685,6 +685,36 @@ def linearise_coupled(cfg: RollDampingConfig, Z0, F, D, E, t, omega, *, rho: flo
 # ---------------------------------------------------------------------------
 
 
+class DampedStations:
+    """The damped copies of a station list, each built when it is asked for.
+
+    ``stations[i]`` is what :func:`_damp_all` holds at i (the same
+    :func:`with_drags` of the same arrays, so the same bits), built anew at
+    each access and held by nobody here.  A caller that takes each station
+    once, in turn (:func:`swath_fe.motions.solve_strip`,
+    :func:`swath_fe.cut_loads.cut_loads`), so holds one station's damped
+    pressures (n_omega, 5, n_panels) complex, and its levels', at a time
+    instead of every station's: on SWATH 4's grid 4 MB against 170 MB.
+    """
+
+    def __init__(self, solutions, beta, vertical=None):
+        self._solutions = tuple(solutions)
+        self._beta = beta
+        self._vertical = vertical
+
+    def __len__(self) -> int:
+        return len(self._solutions)
+
+    def __getitem__(self, i: int):
+        s = self._solutions[i]
+        if self._vertical is not None:
+            return with_drags(s, ((ROLL, self._beta), (HEAVE, self._vertical[i])))
+        return with_roll_damping(s, self._beta)
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+
 def _damp_all(solutions, beta, vertical=None):
     """Damped copies of a station list, identical sections staying shared;
     ``vertical`` (n_st, n_omega): each station's vertical drag beta too."""
@@ -780,7 +810,7 @@ def strip_terms(strips, ship, *, volume_zb=None) -> StripTerms:
 
 
 def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitude=None, spectrum_values=None,
-               terms: StripTerms | None = None):
+               terms: StripTerms | None = None, lazy: bool = False):
     """The strip model with viscous roll damping.
 
     Parameters
@@ -797,6 +827,12 @@ def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitud
         ``strip_terms(strips, ship, volume_zb=volume_zb)`` when the caller
         has it (default: computed here); it must be of these strips, ship
         and volume_zb.
+    lazy : bool
+        The damped sections as :class:`DampedStations`, each built when it
+        is asked for: for a caller that only takes the motions and passes
+        the sections once to :func:`swath_fe.cut_loads.cut_loads` (a sea
+        state's linearisation), which then never holds every station's
+        damped pressures at once.  The numbers are the same bits.
 
     Returns
     -------
@@ -823,7 +859,8 @@ def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitud
                                 spectrum_values=np.asarray(spectrum_values, dtype=float))
     lin = replace(lin, b_crit=critical_roll_damping(M, A, C, w))
     vb = None if lin.vertical is None else lin.vertical.beta
-    damped = replace(strips, solutions=_damp_all(strips.solutions, lin.beta, vb))
+    damp = DampedStations if lazy else _damp_all
+    damped = replace(strips, solutions=damp(strips.solutions, lin.beta, vb))
     mot = solve_strip(damped, ship, volume_zb=volume_zb)
     return damped, mot, lin
 

@@ -175,3 +175,27 @@ def test_vertical_drag_off_is_the_roll_model_alone(heave_grid):
     from swath_fe.motions import solve_strip
 
     assert np.allclose(mot.rao[:, 1], solve_strip(strips, ship).rao[:, 1], rtol=1e-9)
+
+
+@pytest.mark.parametrize("cfg", [RollDampingConfig(), RollDampingConfig(heave_pitch_drag_coefficient=0.0)],
+                         ids=["roll-and-vertical", "roll-only"])
+def test_lazy_damped_stations_give_the_same_bits_and_hold_no_station(cfg):
+    # damp_strip(lazy=True), as a sea state's linearisation uses it
+    # (Analysis.sea_state_model): the damped sections are built one at a time
+    # when cut_loads takes them, never held together; every number must be the
+    # bits of the eager copies'.
+    w = np.geomspace(0.5, 1.5, 12)
+    strips, ship = _setup(w, n_st=4)
+    S = PiersonMoskowitz(3.0)(strips.omega)
+    eager, mot, lin = damp_strip(strips, ship, cfg, spectrum_values=S)
+    lazy, mot_l, lin_l = damp_strip(strips, ship, cfg, spectrum_values=S, lazy=True)
+    assert (lin.vertical is None) == (cfg.heave_pitch_drag_coefficient == 0.0)
+    assert np.array_equal(mot.rao, mot_l.rao) and np.array_equal(lin.beta, lin_l.beta)
+    assert len(lazy.solutions) == len(eager.solutions) == 4
+    assert lazy.solutions[1] is not lazy.solutions[1]  # built at each access, kept by nobody
+    for a, b in zip(eager.solutions, lazy.solutions):
+        assert np.array_equal(a.pressure, b.pressure) and np.array_equal(a.damping, b.damping)
+    assert not np.array_equal(eager.solutions[0].pressure, strips.solutions[0].pressure)  # the drag is in
+    ld = cut_loads(eager.solutions, ship.sections, mot, x=strips.x, dx=strips.dx)
+    ld_l = cut_loads(lazy.solutions, ship.sections, mot_l, x=strips.x, dx=strips.dx)
+    assert np.array_equal(ld.per_length, ld_l.per_length) and np.array_equal(ld.global_loads, ld_l.global_loads)

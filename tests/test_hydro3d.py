@@ -306,6 +306,16 @@ def test_panel_path_on_strip_panels_reproduces_the_strip_pipeline():
                                  workers=1, n_stations=12)
     a = analyse(hull, s, m)
     sr = strip_result(a.strips)
+    # station by station: each section's five pressures, then the pitch and
+    # yaw ones, -x p_heave and +x p_sway (the strip motions heave - x xi5, sway + x xi6)
+    at = 0
+    for x, sol in zip(a.strips.x, a.strips.solutions):
+        p, n = sol.pressure, sol.pressure.shape[2]
+        assert np.array_equal(sr.pressure[:, :5, at:at + n], p)
+        assert np.array_equal(sr.pressure[:, 5, at:at + n], -x * p[:, 3])
+        assert np.array_equal(sr.pressure[:, 6, at:at + n], x * p[:, 2])
+        at += n
+    assert at == sr.pressure.shape[2]
     mot = solve_motions(sr, a.mass, extra_pitch_restoring=s.rho * s.g * a.hydrostatics.volume * a.hydrostatics.vcb)
     assert np.abs(mot.rao - a.motions.rao).max() < 1e-10 * np.abs(a.motions.rao).max()
     L = cut_loads_3d(sr, a.mass, mot, a.settings.cuts)

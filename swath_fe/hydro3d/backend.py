@@ -358,21 +358,27 @@ def strip_result(strips, *, rho: float | None = None, g: float | None = None) ->
     sols = strips.solutions
     rho = sols[0].rho if rho is None else rho
     g = sols[0].g if g is None else g
-    cen, nrm, area, port, press = [], [], [], [], []
+    cen, nrm, area, port = [], [], [], []
     hp, hw, hport = [], [], []
     from ..motions import hydrostatic_elements
 
     ext, hext = [], []
-    for x, dx, sol in zip(strips.x, strips.dx, sols):
+    counts = [pan.n if hasattr(pan, "n") else len(pan.lengths) for pan in (sol.panels for sol in sols)]
+    # filled in place, station by station: a list of per-station copies and
+    # their concatenation would hold the (n_omega, 7, n_panels) pressures twice
+    pressure = np.empty((strips.omega.size, 7, int(np.sum(counts))), dtype=complex)
+    end = np.cumsum(counts)
+    for x, dx, sol, npn, stop in zip(strips.x, strips.dx, sols, counts, end):
         pan = sol.panels
-        npn = pan.n if hasattr(pan, "n") else len(pan.lengths)
+        at = slice(stop - npn, stop)
         cen.append(np.column_stack([np.full(npn, x), pan.midpoints]))
         nrm.append(np.column_stack([np.zeros(npn), pan.normals]))
         area.append(pan.lengths * dx)
         port.append(np.asarray(pan.positive_side, dtype=bool))
         p = sol.pressure  # (nw, 5, n): incident, diffracted, sway, heave, roll
-        p7 = np.concatenate([p, (-x * p[:, 3])[:, None], (x * p[:, 2])[:, None]], axis=1)
-        press.append(p7)
+        pressure[:, :5, at] = p
+        pressure[:, 5, at] = -x * p[:, 3]
+        pressure[:, 6, at] = x * p[:, 2]
         pos, w = hydrostatic_elements(sol.segments)
         hp.append(np.column_stack([np.full(len(pos), x), pos]))
         hw.append(np.column_stack([np.zeros(len(pos)), w * dx]))
@@ -381,7 +387,6 @@ def strip_result(strips, *, rho: float | None = None, g: float | None = None) ->
         hext.append(np.tile([x - dx / 2, x + dx / 2], (len(pos), 1)))
     panels = Panels(np.vstack(cen), np.vstack(nrm), np.concatenate(area), np.concatenate(port),
                     np.vstack(hp), np.vstack(hw), np.concatenate(hport), np.vstack(ext), np.vstack(hext))
-    pressure = np.concatenate(press, axis=2)
     return from_pressures("strip", strips.omega, pressure, panels, rho, g, np.zeros(strips.omega.size),
                            {"stations": int(len(sols))})
 
