@@ -21,6 +21,10 @@ Usage::
     .venv/bin/python benchmarks/bench_pipeline.py --stages --workers 1
     .venv/bin/python benchmarks/bench_pipeline.py --no-baseline --stages --config examples/swath4_oblique.toml
 
+It then prints each run's CPU floor: its CPU time over the cores, the least
+wall time that work allows however its stages overlap (with ``--stages``, the
+3D check's part of it).
+
 ``--stages`` also times each stage of the run (the functions of
 :data:`STAGES`, wrapped where the pipeline calls them; a stage inside another
 is indented): its wall time, the CPU time of the main process and of the
@@ -226,6 +230,25 @@ def print_stages(title: str, r: dict) -> None:
     print(f"{'(outside the stages: imports, printing)':<40}{r['wall'] - top:>10.2f}")
 
 
+def print_floor(rows) -> None:
+    """The least wall time each run's work allows on this machine: its CPU
+    time (main process and workers) over the cores, none of it idle; with
+    ``--stages``, the 3D check's part of it (``run_3d``: its own and its
+    workers' CPU time over the cores).  A schedule of the same work, however
+    it overlaps the stages, is not shorter; a faster run needs less CPU time."""
+    cores = os.cpu_count() or 1
+    print()
+    print(f"CPU floor on {cores} cores (CPU time / cores):")
+    for k, label, r in rows:
+        cpu = r["cpu_main"] + r["cpu_workers"]
+        line = f"  {label}, round {k}: {cpu:.1f} CPU s -> at least {cpu / cores:.1f} s wall (ran {r['wall']:.1f} s)"
+        three_d = [e for e in r.get("stages", ()) if e["name"] == "pipeline.run_3d"]
+        if three_d:
+            c3 = sum(e["cpu"] + e["cpu_workers"] for e in three_d)
+            line += f"; the 3D check {c3:.1f} CPU s -> at least {c3 / cores:.1f} s of it"
+        print(line)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default=DEFAULT_BASELINE, help="git revision to compare with")
@@ -272,6 +295,7 @@ def main(argv=None) -> int:
             t = next(r for kk, lab, r in rows if kk == k and lab == "this tree")
             print(f"round {k}: this tree / baseline wall {t['wall'] / b['wall']:.2f}, "
                   f"peak RSS {t['rss_main_mb'] / b['rss_main_mb']:.2f}")
+    print_floor(rows)
     if args.stages:
         for k, label, r in rows:
             print_stages(f"round {k} {label}", r)

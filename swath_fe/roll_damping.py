@@ -695,6 +695,8 @@ class DampedStations:
     :func:`swath_fe.cut_loads.cut_loads`), so holds one station's damped
     pressures (n_omega, 5, n_panels) complex, and its levels', at a time
     instead of every station's: on SWATH 4's grid 4 MB against 170 MB.
+    Each access gives a new object, so nothing may key a cache on ``id()``
+    of a station taken from it (a freed station's id is reused).
     """
 
     def __init__(self, solutions, beta, vertical=None):
