@@ -707,7 +707,9 @@ class DampedStations:
     def __len__(self) -> int:
         return len(self._solutions)
 
-    def __getitem__(self, i: int):
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return tuple(self[k] for k in range(len(self))[i])
         s = self._solutions[i]
         if self._vertical is not None:
             return with_drags(s, ((ROLL, self._beta), (HEAVE, self._vertical[i])))

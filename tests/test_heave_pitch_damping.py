@@ -193,6 +193,9 @@ def test_lazy_damped_stations_give_the_same_bits_and_hold_no_station(cfg):
     assert np.array_equal(mot.rao, mot_l.rao) and np.array_equal(lin.beta, lin_l.beta)
     assert len(lazy.solutions) == len(eager.solutions) == 4
     assert lazy.solutions[1] is not lazy.solutions[1]  # built at each access, kept by nobody
+    assert np.array_equal(lazy.solutions[-1].pressure, eager.solutions[3].pressure)
+    assert [np.array_equal(a.pressure, b.pressure) for a, b in zip(lazy.solutions[1:3], eager.solutions[1:3])] == \
+        [True, True]
     for a, b in zip(eager.solutions, lazy.solutions):
         assert np.array_equal(a.pressure, b.pressure) and np.array_equal(a.damping, b.damping)
     assert not np.array_equal(eager.solutions[0].pressure, strips.solutions[0].pressure)  # the drag is in
