@@ -16,7 +16,7 @@ run: $(STAMP)
 
 # Two pytest workers, a test module each (its module fixtures built once), each run in the
 # tests on one process (tests/conftest.py): on the 2-core machine the default suite took
-# 4 min 26 s to 5 min 33 s in fresh clones (11 min 4 s in one process, 6 min 12 s before runs took one).
+# 4 min 0 s to 5 min 33 s in fresh clones (11 min 4 s in one process, 6 min 12 s before runs took one).
 test: $(STAMP)
 	$(PY) -m pytest -m "not slow" -n 2 --dist loadfile
 
