@@ -484,6 +484,32 @@ def test_grid_projection_equals_the_search_over_every_panel(small_analysis):
         assert np.count_nonzero(side._count > 0) > 0  # the grid was used, not only the fallback
 
 
+def test_a_kept_contour_geometry_projects_like_a_new_one(small_analysis):
+    """The contour geometries are kept between the mapping's calls (one per
+    panel set, its candidate grid filled as points come): asked again, the
+    same object; its projections, after other points filled its grid, are
+    those of a geometry built new; other panels get their own."""
+    from dataclasses import replace
+
+    from swath_fe.loadcases import contour_search, section_data
+
+    fd = section_data.frequency_data(small_analysis, None)
+    first = contour_search.section_geometries(fd)
+    again = contour_search.section_geometries(fd)
+    assert list(first) == list(again) and all(again[k] is first[k] for k in first)
+    geom = next(iter(first.values()))
+    rng = np.random.default_rng(11)
+    side = geom.sides["pos"]
+    near = side.a[rng.integers(0, side.a.shape[0], 500)] + rng.normal(0.0, 0.05, (500, 2))
+    geom.project(near + rng.normal(0.0, 1.0, near.shape))  # other points first: more of the grid filled
+    fresh = contour_search._SectionGeometry(next(s for s in fd.solutions if id(s) in first).panels)
+    for a, b in zip(geom.project(near), fresh.project(near)):
+        np.testing.assert_array_equal(a, b)
+    sol = fd.solutions[0]
+    other = replace(sol.panels, start=sol.panels.start + 1e-3)  # other panels, not the cached ones
+    assert contour_search._geometry(other) is not contour_search._geometry(sol.panels)
+
+
 def test_mass_transfer_outside_the_nodes_hull_is_the_least_squares_projection():
     """A point above a box of nodes (a deck mass above a wetted-hull target):
     no non-negative weights keep its first moment; the weights found over the

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..caching import BoundedCache
 from .section_data import FrequencyData
 
 
@@ -285,6 +286,23 @@ class _SectionGeometry:
         return i0, i1, w0, w1, dist, out
 
 
+#: Contour geometries of section panels, kept between calls: a load-case run
+#: asks for the same sections' geometries several times (the far-point check,
+#: the extra mapping sections, the pressures, the orientation), and each
+#: geometry fills its candidate grid as points come (the same candidates
+#: whichever call asks first).  Keyed on ``id`` of the panels, with the panels
+#: held in the entry, so that the id cannot be reused while it is cached.
+GEOMETRY_CACHE_SIZE = 512
+_GEOMETRIES = BoundedCache(GEOMETRY_CACHE_SIZE)
+
+
+def _geometry(panels) -> _SectionGeometry:
+    hit = _GEOMETRIES.get(id(panels))
+    if hit is not None and hit[0] is panels:
+        return hit[1]
+    return _GEOMETRIES.put(id(panels), (panels, _SectionGeometry(panels)))[1]
+
+
 def section_geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
     """The contour geometry of each distinct section solution of ``fd``, by ``id``
     of the solution (identical sections share one geometry); its ``project((n, 2)
@@ -292,7 +310,7 @@ def section_geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
     out = {}
     for s in fd.solutions:
         if id(s) not in out:
-            out[id(s)] = _SectionGeometry(s.panels)
+            out[id(s)] = _geometry(s.panels)
     return out
 
 
