@@ -485,18 +485,26 @@ def test_grid_projection_equals_the_search_over_every_panel(small_analysis):
 
 
 def test_a_kept_contour_geometry_projects_like_a_new_one(small_analysis):
-    """The contour geometries are kept between the mapping's calls (one per
-    panel set, its candidate grid filled as points come): asked again, the
-    same object; its projections, after other points filled its grid, are
-    those of a geometry built new; other panels get their own."""
+    """The contour geometries are kept between the calls inside one load-case
+    build (contour_search.geometry_scope; one per panel set, its candidate grid
+    filled as points come): asked again there, the same object, and nothing
+    kept after the scope; its projections, after other points filled its
+    grid, are those of a geometry built new; other panels get their own."""
     from dataclasses import replace
 
     from swath_fe.loadcases import contour_search, section_data
 
     fd = section_data.frequency_data(small_analysis, None)
-    first = contour_search.section_geometries(fd)
-    again = contour_search.section_geometries(fd)
-    assert list(first) == list(again) and all(again[k] is first[k] for k in first)
+    with contour_search.geometry_scope():
+        first = contour_search.section_geometries(fd)
+        again = contour_search.section_geometries(fd)
+        with contour_search.geometry_scope():  # a nested scope keeps the outer one's
+            inner = contour_search.section_geometries(fd)
+        assert all(inner[k] is first[k] for k in first)
+        kept = contour_search.section_geometries(fd)
+    after = contour_search.section_geometries(fd)  # outside every scope: built new, kept by nobody
+    assert list(first) == list(again) and all(again[k] is first[k] and kept[k] is first[k] for k in first)
+    assert all(after[k] is not first[k] for k in first) and contour_search._GEOMETRIES is None
     geom = next(iter(first.values()))
     rng = np.random.default_rng(11)
     side = geom.sides["pos"]
@@ -506,8 +514,9 @@ def test_a_kept_contour_geometry_projects_like_a_new_one(small_analysis):
     for a, b in zip(geom.project(near), fresh.project(near)):
         np.testing.assert_array_equal(a, b)
     sol = fd.solutions[0]
-    other = replace(sol.panels, start=sol.panels.start + 1e-3)  # other panels, not the cached ones
-    assert contour_search._geometry(other) is not contour_search._geometry(sol.panels)
+    other = replace(sol.panels, start=sol.panels.start + 1e-3)  # other panels, not the kept ones
+    with contour_search.geometry_scope():
+        assert contour_search._geometry(other) is not contour_search._geometry(sol.panels)
 
 
 def test_mass_transfer_outside_the_nodes_hull_is_the_least_squares_projection():

@@ -27,9 +27,11 @@ Imports: numpy and :mod:`.section_data`.
 
 from __future__ import annotations
 
+import contextlib
+import functools
+
 import numpy as np
 
-from ..caching import BoundedCache
 from .section_data import FrequencyData
 
 
@@ -119,8 +121,10 @@ class _SideGeometry:
             c = float(np.max(hi - lo)) / self.GRID_CELLS
             n = np.maximum(1, np.ceil((hi - lo) / c).astype(int))
             self._glo, self._gc, self._gn, self._gsize = lo, c, n, size
-            self._cand = np.full((int(n[0] * n[1]), self.MAX_CANDIDATES), -1, dtype=np.int64)
-            self._count = np.full(int(n[0] * n[1]), -1, dtype=np.int64)
+            # int32: half the memory of a grid (up to 160^2 cells) that a load-case
+            # build keeps for every section (geometry_scope); panel indices fit
+            self._cand = np.full((int(n[0] * n[1]), self.MAX_CANDIDATES), -1, dtype=np.int32)
+            self._count = np.full(int(n[0] * n[1]), -1, dtype=np.int32)
         if cells is not None:
             new = np.unique(cells[self._count[cells] < 0])
             if new.size:
@@ -286,21 +290,52 @@ class _SectionGeometry:
         return i0, i1, w0, w1, dist, out
 
 
-#: Contour geometries of section panels, kept between calls: a load-case run
-#: asks for the same sections' geometries several times (the far-point check,
-#: the extra mapping sections, the pressures, the orientation), and each
-#: geometry fills its candidate grid as points come (the same candidates
-#: whichever call asks first).  Keyed on ``id`` of the panels, with the panels
-#: held in the entry, so that the id cannot be reused while it is cached.
-GEOMETRY_CACHE_SIZE = 512
-_GEOMETRIES = BoundedCache(GEOMETRY_CACHE_SIZE)
+#: Contour geometries of section panels, kept between the calls inside one
+#: :func:`geometry_scope` (one load-case build asks for the same sections'
+#: geometries several times: the far-point check, the extra mapping sections,
+#: the pressures, the orientation; each geometry fills its candidate grid as
+#: points come, the same candidates whichever call asks first).  Keyed on
+#: ``id`` of the panels, with the panels held in the entry so that the id
+#: cannot be reused while it is kept.  None outside a scope: a geometry's grid
+#: is up to 1.4 MB, and a run's 60 of them are not worth holding afterwards.
+_GEOMETRIES: dict | None = None
+
+
+@contextlib.contextmanager
+def geometry_scope():
+    """Keep the contour geometries built inside (:func:`section_geometries`)
+    until the outermost scope ends."""
+    global _GEOMETRIES
+    if _GEOMETRIES is not None:  # nested: the outer scope keeps them
+        yield
+        return
+    _GEOMETRIES = {}
+    try:
+        yield
+    finally:
+        _GEOMETRIES = None
+
+
+def in_geometry_scope(fn):
+    """``fn`` run inside :func:`geometry_scope` (a decorator)."""
+
+    @functools.wraps(fn)
+    def scoped(*args, **kwargs):
+        with geometry_scope():
+            return fn(*args, **kwargs)
+
+    return scoped
 
 
 def _geometry(panels) -> _SectionGeometry:
+    if _GEOMETRIES is None:
+        return _SectionGeometry(panels)
     hit = _GEOMETRIES.get(id(panels))
     if hit is not None and hit[0] is panels:
         return hit[1]
-    return _GEOMETRIES.put(id(panels), (panels, _SectionGeometry(panels)))[1]
+    geom = _SectionGeometry(panels)
+    _GEOMETRIES[id(panels)] = (panels, geom)
+    return geom
 
 
 def section_geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:

@@ -40,7 +40,7 @@ from .balance import balance_acceleration, pre_balance, residual_causes, warn_pr
 from .cases import as_case_list
 from .load_targets import heading_fields, model_at
 from .container import LoadCase, LoadCaseSet, TargetMesh
-from .contour_search import DISTANCE_WARN_FRACTION, far_points
+from .contour_search import DISTANCE_WARN_FRACTION, far_points, in_geometry_scope
 from .distribution import distribute_points, nodal_pressures
 from .inertia import inertia_forces, mesh_nodal_masses, rigid_displacement
 from .mapping_sections import with_mapping_sections
@@ -167,6 +167,7 @@ _FIT_TO_TARGET = {"sections": _fit_sections, "panels": _fit_panels}
 _DESCRIBE = {"sections": _describe_sections, "panels": _describe_panels}
 
 
+@in_geometry_scope  # the mapping's calls share the sections' contour geometries
 def build_load_cases(analysis, target: TargetMesh, cases, *, model: str = "strip", masses: Any = "hydro",
                      balance: bool = True, nodal: bool = False, reference_point: Sequence[float] = (0.0, 0.0, 0.0),
                      include_static: bool = False, fix_normals: bool = True, metadata: dict | None = None,
