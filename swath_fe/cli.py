@@ -24,7 +24,9 @@ against displacement: :func:`swath_fe.analysis.check_before_analysis`), which
 (a later ValueError of the library, a full disk, an exporter); 130 interrupted
 (Ctrl-C); 143 terminated (SIGTERM; 129 for SIGHUP), also when the signal
 arrives inside a library callback that drops exceptions (it is raised again
-before the next file is written); a second signal ends the process at once.  Every input is checked
+before the next file is written) or inside an import (raised when the import
+is done), or a library turns it into another error; a second signal ends the
+process at once.  Every input is checked
 before the analysis starts (:func:`swath_fe.pipeline.check_inputs`, also run by ``validate``),
 and ``run`` writes its output directory as one unit
 (:func:`swath_fe.files.staged_directory`).  Warnings are one line
@@ -443,6 +445,44 @@ def _on_terminate(signum, frame):
     # are dropped (h5py's weakref callbacks), the next write raises it again
     # (swath_fe.files.check_interrupt) and the run still stops.
     note_interrupt(exc)
+    if _in_import(frame):
+        # Not inside an import: raised there, it leaves a C extension half set
+        # up (matplotlib's Agg in the report stage: "generic_type: type
+        # "RendererAgg" is already registered!", a RuntimeError of __set_name__,
+        # or an abort at the interpreter's exit), or importlib's own callbacks
+        # drop it.  Raised as soon as the import is done (_raise_deferred).
+        signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
+        return
+    raise exc
+
+
+#: How often a signal that came during an import looks again whether the import is done, s.
+DEFER_SECONDS = 0.02
+
+
+def _in_import(frame) -> bool:
+    """True when ``frame`` (where a signal handler runs) is inside an import
+    (a frame of importlib's bootstrap on its stack)."""
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _raise_deferred(signum, frame):
+    """SIGALRM after a signal that came during an import: raise its interrupt
+    once the import is done (look again in :data:`DEFER_SECONDS` while it is not)."""
+    import signal
+
+    from swath_fe.files import pending_interrupt
+
+    exc = pending_interrupt()
+    if exc is None:
+        return
+    if _in_import(frame):
+        signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
+        return
     raise exc
 
 
@@ -466,7 +506,8 @@ def _cli_environment(verbose: bool):
     """What the command line adds around a command, undone afterwards (main()
     also runs inside test processes): warnings and log records of the library
     as one-line ``warning: ...`` messages on stderr, and SIGTERM/SIGHUP turned
-    into :class:`Terminated` in the main thread."""
+    into :class:`Terminated` in the main thread (one that comes during an
+    import raised when the import is done, by SIGALRM: :func:`_raise_deferred`)."""
     import signal
     import threading
 
@@ -488,9 +529,24 @@ def _cli_environment(verbose: bool):
     if threading.current_thread() is threading.main_thread():
         for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
             saved_signals[sig] = signal.signal(sig, _on_terminate)
+        saved_signals[signal.SIGALRM] = signal.signal(signal.SIGALRM, _raise_deferred)
     try:
         yield
+    except Exception as exc:
+        from swath_fe.files import pending_interrupt
+
+        pending = pending_interrupt()
+        if pending is not None:
+            # The signal came first and a library turned it into another error:
+            # raised inside a C extension's import, it left the module half
+            # registered and came out as ImportError ("generic_type: type
+            # "RendererAgg" is already registered!" from matplotlib's Agg,
+            # SIGTERM in the report stage).  The signal is what ended the run.
+            raise pending from exc
+        raise
     finally:
+        if saved_signals:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)  # a deferred interrupt's timer, if any
         for sig, old in saved_signals.items():
             signal.signal(sig, old)
         note_interrupt(None)

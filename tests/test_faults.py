@@ -616,6 +616,83 @@ def test_sigterm_swallowed_by_a_library_callback_still_stops_the_run(first_run, 
     assert snapshot(out) == before
 
 
+def test_a_signal_that_a_library_turned_into_another_error_ends_the_run_as_the_signal(first_run, monkeypatch,
+                                                                                       capsys):
+    """A SIGTERM in the report stage, while matplotlib imported its Agg
+    extension, left the module half registered: the run ended with "internal
+    error: ImportError: generic_type: type "RendererAgg" is already
+    registered!" and exit 1 (a fresh-clone CI run of 3d07d84, 1 in 1,323).  The
+    signal came first, so the run ends as terminated: 143 and its one line,
+    the error behind it in --verbose's traceback only."""
+    from swath_fe import cli
+    from swath_fe.files import note_interrupt
+
+    cfg, out, before = first_run
+
+    def command(args):
+        note_interrupt(cli.Terminated(signal.SIGTERM))  # what the handler records as it raises
+        raise ImportError('generic_type: type "RendererAgg" is already registered!')
+
+    monkeypatch.setattr(cli, "cmd_validate", command)
+    code, _, err = run_cli(capsys, "validate", cfg, "--out", out)
+    assert code == 143
+    assert err.strip().splitlines() == ["swath-fe: error: terminated by SIGTERM"]
+    with pytest.raises(cli.Terminated) as info:
+        cli.main(["validate", str(cfg), "--out", str(out), "--verbose"])
+    assert isinstance(info.value.__cause__, ImportError)
+    # an error with no signal before it stays what it is
+    monkeypatch.setattr(cli, "cmd_validate", lambda args: (_ for _ in ()).throw(ImportError("no module")))
+    code, _, err = run_cli(capsys, "validate", cfg, "--out", out)
+    assert code == 1 and "internal error: ImportError: no module" in err
+    assert snapshot(out) == before
+
+
+SLOW_IMPORT = r"""
+import sys, time
+from pathlib import Path
+from swath_fe import cli
+d = Path(sys.argv[1])
+sys.path.insert(0, str(d))
+(d / "slow_module.py").write_text(
+    "import time\nfrom pathlib import Path\nt0 = time.monotonic()\n"
+    f"Path({str(d / 'importing')!r}).write_text('')\n"
+    "while time.monotonic() - t0 < 1.0:\n    sum(range(100))\n"
+    f"Path({str(d / 'imported')!r}).write_text('')\n")
+def command(args):
+    import slow_module  # noqa: F401
+    from swath_fe.files import write_text_atomic
+    # never in place: the signal is raised when the import is done (within
+    # cli.DEFER_SECONDS), and before that at the latest by the next write
+    write_text_atomic(d / "after", "")
+    time.sleep(5)
+    return 0
+cli.cmd_validate = command
+sys.exit(cli.main(["validate", str(d / "none.toml")]))
+"""
+
+
+@linux_only
+def test_sigterm_during_an_import_is_raised_when_the_import_is_done(tmp_path):
+    """A signal handled inside an import is held until the import is done (an
+    exception raised there leaves a C extension half set up: see the test
+    above), then raised at once: the module was imported whole, the command
+    wrote nothing after it, exit 143 with its one line."""
+    proc = subprocess.Popen([sys.executable, "-c", SLOW_IMPORT, str(tmp_path)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, env=_env())
+    t0 = time.monotonic()
+    while not (tmp_path / "importing").exists():
+        assert proc.poll() is None and time.monotonic() - t0 < 60, proc.stderr.read().decode()[-2000:]
+        time.sleep(0.01)
+    t_sig = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    elapsed = time.monotonic() - t_sig
+    assert proc.returncode == 143, err.decode()[-2000:]
+    assert err.decode().strip().splitlines()[-1] == "swath-fe: error: terminated by SIGTERM"
+    assert (tmp_path / "imported").exists() and not (tmp_path / "after").exists()
+    assert elapsed < 2.0, f"{elapsed:.2f} s from SIGTERM to the exit (the import takes 1 s)"
+
+
 @linux_only
 def test_a_second_sigterm_is_not_ignored(first_run, tmp_path):
     """The signal is swallowed, and the stage would go on for 30 s: a second
