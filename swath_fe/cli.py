@@ -49,6 +49,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from swath_fe import __version__
+from swath_fe.signals import Terminated, handled_signals
 
 #: The software's name, the same as ``swath_fe.pipeline.SOFTWARE_NAME``, which is
 #: not imported from there: the pipeline imports numpy, and a command that fails on
@@ -414,78 +415,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM or SIGHUP (``timeout``, a batch scheduler, a closed terminal):
-    handled like Ctrl-C, so the run cleans up (pool workers ended, staging
-    directory removed) and exits with status 128 + the signal number."""
-
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = int(signum)
-
-
-def _on_terminate(signum, frame):
-    import os
-    import signal
-
-    from swath_fe.files import note_interrupt, pending_interrupt
-
-    if pending_interrupt() is not None:
-        # A second signal: the first one is being handled (or was swallowed by
-        # a library callback and waits for the next write).  Stop now, as
-        # ``timeout`` and batch schedulers expect; the staging directory left
-        # behind is removed by the next run, and the pool workers follow their
-        # parent (as after SIGKILL).
-        name = signal.Signals(signum).name
-        os.write(2, f"{PROG}: error: {'interrupted' if signum == signal.SIGINT else 'terminated by ' + name} "
-                    "again: stopped at once\n".encode())
-        os._exit(128 + signum)
-    exc = KeyboardInterrupt() if signum == signal.SIGINT else Terminated(signum)
-    # Recorded as well as raised: if this frame is a callback whose exceptions
-    # are dropped (h5py's weakref callbacks), the next write raises it again
-    # (swath_fe.files.check_interrupt) and the run still stops.
-    note_interrupt(exc)
-    if _in_import(frame):
-        # Not inside an import: raised there, it leaves a C extension half set
-        # up (matplotlib's Agg in the report stage: "generic_type: type
-        # "RendererAgg" is already registered!", a RuntimeError of __set_name__,
-        # or an abort at the interpreter's exit), or importlib's own callbacks
-        # drop it.  Raised as soon as the import is done (_raise_deferred).
-        signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
-        return
-    raise exc
-
-
-#: How often a signal that came during an import looks again whether the import is done, s.
-DEFER_SECONDS = 0.02
-
-
-def _in_import(frame) -> bool:
-    """True when ``frame`` (where a signal handler runs) is inside an import
-    (a frame of importlib's bootstrap on its stack)."""
-    while frame is not None:
-        if frame.f_code.co_filename.startswith("<frozen importlib"):
-            return True
-        frame = frame.f_back
-    return False
-
-
-def _raise_deferred(signum, frame):
-    """SIGALRM after a signal that came during an import: raise its interrupt
-    once the import is done (look again in :data:`DEFER_SECONDS` while it is not)."""
-    import signal
-
-    from swath_fe.files import pending_interrupt
-
-    exc = pending_interrupt()
-    if exc is None:
-        return
-    if _in_import(frame):
-        signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
-        return
-    raise exc
-
-
 class _OneLineFormatter(logging.Formatter):
     """``warning: <message>`` (and ``error:``); with --verbose also
     ``info: <logger>: <message>``.  Always one line."""
@@ -506,11 +435,7 @@ def _cli_environment(verbose: bool):
     """What the command line adds around a command, undone afterwards (main()
     also runs inside test processes): warnings and log records of the library
     as one-line ``warning: ...`` messages on stderr, and SIGTERM/SIGHUP turned
-    into :class:`Terminated` in the main thread (one that comes during an
-    import raised when the import is done, by SIGALRM: :func:`_raise_deferred`)."""
-    import signal
-    import threading
-
+    into :class:`Terminated` in the main thread (:func:`swath_fe.signals.handled_signals`)."""
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(_OneLineFormatter())
     handler.setLevel(logging.INFO if verbose else logging.WARNING)
@@ -522,34 +447,10 @@ def _cli_environment(verbose: bool):
             lg.setLevel(logging.INFO)
     saved_show = warnings.showwarning
     warnings.showwarning = _show_warning
-    saved_signals = {}
-    from swath_fe.files import note_interrupt
-
-    note_interrupt(None)
-    if threading.current_thread() is threading.main_thread():
-        for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
-            saved_signals[sig] = signal.signal(sig, _on_terminate)
-        saved_signals[signal.SIGALRM] = signal.signal(signal.SIGALRM, _raise_deferred)
     try:
-        yield
-    except Exception as exc:
-        from swath_fe.files import pending_interrupt
-
-        pending = pending_interrupt()
-        if pending is not None:
-            # The signal came first and a library turned it into another error:
-            # raised inside a C extension's import, it left the module half
-            # registered and came out as ImportError ("generic_type: type
-            # "RendererAgg" is already registered!" from matplotlib's Agg,
-            # SIGTERM in the report stage).  The signal is what ended the run.
-            raise pending from exc
-        raise
+        with handled_signals(PROG):
+            yield
     finally:
-        if saved_signals:
-            signal.setitimer(signal.ITIMER_REAL, 0.0)  # a deferred interrupt's timer, if any
-        for sig, old in saved_signals.items():
-            signal.signal(sig, old)
-        note_interrupt(None)
         warnings.showwarning = saved_show
         for lg, lvl in zip(loggers, saved_levels):
             lg.removeHandler(handler)

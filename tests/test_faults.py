@@ -626,18 +626,19 @@ def test_a_signal_that_a_library_turned_into_another_error_ends_the_run_as_the_s
     the error behind it in --verbose's traceback only."""
     from swath_fe import cli
     from swath_fe.files import note_interrupt
+    from swath_fe.signals import Terminated
 
     cfg, out, before = first_run
 
     def command(args):
-        note_interrupt(cli.Terminated(signal.SIGTERM))  # what the handler records as it raises
+        note_interrupt(Terminated(signal.SIGTERM))  # what the handler records as it raises
         raise ImportError('generic_type: type "RendererAgg" is already registered!')
 
     monkeypatch.setattr(cli, "cmd_validate", command)
     code, _, err = run_cli(capsys, "validate", cfg, "--out", out)
     assert code == 143
     assert err.strip().splitlines() == ["swath-fe: error: terminated by SIGTERM"]
-    with pytest.raises(cli.Terminated) as info:
+    with pytest.raises(Terminated) as info:
         cli.main(["validate", str(cfg), "--out", str(out), "--verbose"])
     assert isinstance(info.value.__cause__, ImportError)
     # an error with no signal before it stays what it is
@@ -662,7 +663,7 @@ def command(args):
     import slow_module  # noqa: F401
     from swath_fe.files import write_text_atomic
     # never in place: the signal is raised when the import is done (within
-    # cli.DEFER_SECONDS), and before that at the latest by the next write
+    # swath_fe.signals.DEFER_SECONDS), and before that at the latest by the next write
     write_text_atomic(d / "after", "")
     time.sleep(5)
     return 0

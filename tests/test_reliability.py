@@ -504,19 +504,21 @@ def test_a_kept_contour_geometry_projects_like_a_new_one(small_analysis):
         kept = contour_search.section_geometries(fd)
     after = contour_search.section_geometries(fd)  # outside every scope: built new, kept by nobody
     assert list(first) == list(again) and all(again[k] is first[k] and kept[k] is first[k] for k in first)
-    assert all(after[k] is not first[k] for k in first) and contour_search._GEOMETRIES is None
+    assert all(after[k] is not first[k] for k in first)
     geom = next(iter(first.values()))
     rng = np.random.default_rng(11)
     side = geom.sides["pos"]
     near = side.a[rng.integers(0, side.a.shape[0], 500)] + rng.normal(0.0, 0.05, (500, 2))
     geom.project(near + rng.normal(0.0, 1.0, near.shape))  # other points first: more of the grid filled
-    fresh = contour_search._SectionGeometry(next(s for s in fd.solutions if id(s) in first).panels)
+    fresh = contour_search.section_geometry(next(s for s in fd.solutions if id(s) in first).panels)  # no scope: new
+    assert fresh is not geom
     for a, b in zip(geom.project(near), fresh.project(near)):
         np.testing.assert_array_equal(a, b)
     sol = fd.solutions[0]
     other = replace(sol.panels, start=sol.panels.start + 1e-3)  # other panels, not the kept ones
     with contour_search.geometry_scope():
-        assert contour_search._geometry(other) is not contour_search._geometry(sol.panels)
+        assert contour_search.section_geometry(other) is not contour_search.section_geometry(sol.panels)
+        assert contour_search.section_geometry(other) is contour_search.section_geometry(other)
 
 
 def test_mass_transfer_outside_the_nodes_hull_is_the_least_squares_projection():

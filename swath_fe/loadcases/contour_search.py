@@ -327,7 +327,9 @@ def in_geometry_scope(fn):
     return scoped
 
 
-def _geometry(panels) -> _SectionGeometry:
+def section_geometry(panels) -> _SectionGeometry:
+    """The contour geometry of one section's panels: the one kept inside a
+    :func:`geometry_scope`, else built new."""
     if _GEOMETRIES is None:
         return _SectionGeometry(panels)
     hit = _GEOMETRIES.get(id(panels))
@@ -345,7 +347,7 @@ def section_geometries(fd: FrequencyData) -> dict[int, _SectionGeometry]:
     out = {}
     for s in fd.solutions:
         if id(s) not in out:
-            out[id(s)] = _geometry(s.panels)
+            out[id(s)] = section_geometry(s.panels)
     return out
 
 
