@@ -13,7 +13,8 @@ exits with 128 + the signal number.  The interrupt is also recorded
   (matplotlib's Agg at the start of the report: ``generic_type: type
   "RendererAgg" is already registered!``, a RuntimeError of ``__set_name__``,
   or an abort when the interpreter exits): it is held until the import is
-  done, by a SIGALRM every :data:`DEFER_SECONDS`, then raised;
+  done, by a SIGALRM every :data:`DEFER_SECONDS`, then raised (after
+  :data:`MAX_DEFER_SECONDS` at the latest);
 * turned into another exception by a library: the command's error is
   replaced by the interrupt, the error kept as its cause.
 
@@ -30,11 +31,18 @@ import contextlib
 import os
 import signal
 import threading
+import time
 
 from .files import note_interrupt, pending_interrupt
 
 #: How often a signal that came during an import looks again whether the import is done, s.
 DEFER_SECONDS = 0.02
+#: How long a signal is held for an import at most, s: a command run from a
+#: module's top level (the whole run inside an import) still stops.
+MAX_DEFER_SECONDS = 5.0
+
+#: time.monotonic() when the pending signal was first held, or None.
+_held_since = None
 
 #: The program name of the "stopped at once" line (set by :func:`handled_signals`).
 _prog = "swath-fe"
@@ -80,6 +88,8 @@ def on_signal(signum, frame):
     if in_import(frame):
         # Not inside an import (see the module's text): raised as soon as the
         # import is done, by raise_deferred.
+        global _held_since
+        _held_since = time.monotonic()
         signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
         return
     raise exc
@@ -91,7 +101,8 @@ def raise_deferred(signum, frame):
     exc = pending_interrupt()
     if exc is None:
         return
-    if in_import(frame):
+    held = time.monotonic() - (_held_since if _held_since is not None else time.monotonic())
+    if in_import(frame) and held < MAX_DEFER_SECONDS:
         signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
         return
     raise exc
@@ -104,8 +115,8 @@ def handled_signals(prog: str = "swath-fe"):
     An exception that comes out while an interrupt is pending is replaced by
     the interrupt (raised from it).  ``prog`` names the program in the line of
     a second signal."""
-    global _prog
-    _prog = prog
+    global _prog, _held_since
+    _prog, _held_since = prog, None
     saved = {}
     note_interrupt(None)
     if threading.current_thread() is threading.main_thread():

@@ -648,6 +648,21 @@ def test_a_signal_that_a_library_turned_into_another_error_ends_the_run_as_the_s
     assert snapshot(out) == before
 
 
+def sigterm_once(script: str, d: Path, marker: str):
+    """Run ``python -c script d``, send SIGTERM once ``d / marker`` exists;
+    (exit status, seconds from the signal to the exit, stderr)."""
+    proc = subprocess.Popen([sys.executable, "-c", script, str(d)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, env=_env())
+    t0 = time.monotonic()
+    while not (d / marker).exists():
+        assert proc.poll() is None and time.monotonic() - t0 < 60, proc.stderr.read().decode()[-2000:]
+        time.sleep(0.01)
+    t_sig = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    return proc.returncode, time.monotonic() - t_sig, err.decode()
+
+
 SLOW_IMPORT = r"""
 import sys, time
 from pathlib import Path
@@ -678,20 +693,40 @@ def test_sigterm_during_an_import_is_raised_when_the_import_is_done(tmp_path):
     exception raised there leaves a C extension half set up: see the test
     above), then raised at once: the module was imported whole, the command
     wrote nothing after it, exit 143 with its one line."""
-    proc = subprocess.Popen([sys.executable, "-c", SLOW_IMPORT, str(tmp_path)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, env=_env())
-    t0 = time.monotonic()
-    while not (tmp_path / "importing").exists():
-        assert proc.poll() is None and time.monotonic() - t0 < 60, proc.stderr.read().decode()[-2000:]
-        time.sleep(0.01)
-    t_sig = time.monotonic()
-    proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=30)
-    elapsed = time.monotonic() - t_sig
-    assert proc.returncode == 143, err.decode()[-2000:]
-    assert err.decode().strip().splitlines()[-1] == "swath-fe: error: terminated by SIGTERM"
+    code, elapsed, err = sigterm_once(SLOW_IMPORT, tmp_path, "importing")
+    assert code == 143, err[-2000:]
+    assert err.strip().splitlines()[-1] == "swath-fe: error: terminated by SIGTERM"
     assert (tmp_path / "imported").exists() and not (tmp_path / "after").exists()
     assert elapsed < 2.0, f"{elapsed:.2f} s from SIGTERM to the exit (the import takes 1 s)"
+
+
+COMMAND_IN_AN_IMPORT = r"""
+import sys
+from pathlib import Path
+import swath_fe.signals
+swath_fe.signals.MAX_DEFER_SECONDS = 0.5
+d = Path(sys.argv[1])
+sys.path.insert(0, str(d))
+(d / "runs_at_import.py").write_text(
+    "import sys, time\nfrom pathlib import Path\nfrom swath_fe import cli\n"
+    "def command(args):\n"
+    f"    Path({str(d / 'running')!r}).write_text('')\n"
+    "    t0 = time.monotonic()\n"
+    "    while time.monotonic() - t0 < 20:\n        sum(range(100))\n"
+    "    return 0\n"
+    "cli.cmd_validate = command\n"
+    f"sys.exit(cli.main(['validate', {str(d / 'none.toml')!r}]))\n")
+import runs_at_import  # noqa: F401  the whole command inside an import
+"""
+
+
+@linux_only
+def test_sigterm_is_held_for_an_import_at_most_max_defer_seconds(tmp_path):
+    """A command run from a module's top level runs inside an import from start
+    to end: the signal is held for MAX_DEFER_SECONDS (0.5 s here), then raised."""
+    code, elapsed, err = sigterm_once(COMMAND_IN_AN_IMPORT, tmp_path, "running")
+    assert code == 143, err[-2000:]
+    assert 0.4 < elapsed < 3.0, f"{elapsed:.2f} s from SIGTERM to the exit (held 0.5 s)"
 
 
 @linux_only
