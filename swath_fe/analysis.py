@@ -556,12 +556,7 @@ class Analysis:
             key = (model, S.shape, S.tobytes(), beta)
             hit = self._sea_state_cache.get(key)
             if hit is None:
-                hydro = self.hydrostatics
-                damped, mot, lin = damp_strip(r.strips_undamped, self.mass, cfg, volume_zb=hydro.volume * hydro.vcb,
-                                              spectrum_values=S, lazy=True)
-                loads = cut_loads(damped.solutions, self.mass.sections, mot, x=np.asarray(damped.x),
-                                  dx=np.asarray(damped.dx), cuts=self.settings.cuts)
-                hit = self._sea_state_cache.put(key, (mot, loads, lin))
+                hit = self._sea_state_cache.put(key, self._strip_sea_state(r.strips_undamped, S))
             return hit
         if not cfg.enabled or not cfg.depends_on_sea_state:
             # linear damping only: nothing depends on the sea state
@@ -576,7 +571,6 @@ class Analysis:
 
     def _sea_state_model(self, S, model):
         """:meth:`sea_state_model` for the spectrum values ``S`` (n_omega,) on the grid."""
-        cfg = self.settings.roll_damping
         base = self.strips_undamped if self.strips_undamped is not None else self.strips
         if model == "strip":
             hydro = self.hydrostatics
@@ -585,18 +579,23 @@ class Analysis:
                 from .roll_damping import strip_terms
 
                 self._sea_state_terms["strip"] = strip_terms(base, self.mass, volume_zb=vzb)
-            # lazy: cut_loads takes the damped sections one at a time (the sea state's
-            # damped pressures are never all held: 170 MB on SWATH 4)
-            damped, mot, lin = damp_strip(base, self.mass, cfg, volume_zb=vzb, spectrum_values=S,
-                                          terms=self._sea_state_terms["strip"], lazy=True)
-            x = np.asarray(base.x)
-            dx = np.asarray(base.dx)
-            loads = cut_loads(damped.solutions, self.mass.sections, mot, x=x, dx=dx, cuts=self.settings.cuts)
-            return mot, loads, lin
+            return self._strip_sea_state(base, S, terms=self._sea_state_terms["strip"])
         mid = self.midship if self.midship >= 0 else self.representative
         mot2, loads2, lin, _ = model_2d(self.stations, base, self.mass, self.hydrostatics, mid,
                                         self.settings, spectrum_values=S)
         return mot2, loads2, lin
+
+    def _strip_sea_state(self, strips, S, terms=None):
+        """(Motions, CutLoads, Linearisation) of the undamped ``strips`` with the
+        viscous damping linearised in the spectrum values ``S`` (on their grid)."""
+        hydro = self.hydrostatics
+        # lazy: cut_loads takes the damped sections one at a time (the sea state's
+        # damped pressures are never all held: 170 MB on SWATH 4)
+        damped, mot, lin = damp_strip(strips, self.mass, self.settings.roll_damping,
+                                      volume_zb=hydro.volume * hydro.vcb, spectrum_values=S, terms=terms, lazy=True)
+        loads = cut_loads(damped.solutions, self.mass.sections, mot, x=np.asarray(strips.x),
+                          dx=np.asarray(strips.dx), cuts=self.settings.cuts)
+        return mot, loads, lin
 
     def gap_spike_mask(self, omega=None, model: str = "strip", heading: float = 90.0) -> np.ndarray:
         """(n,) bool: True where a frequency lies on a gap resonance, not on the broad response.

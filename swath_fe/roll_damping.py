@@ -300,8 +300,7 @@ def with_drags(sol, terms):
     SectionSolution whose pressures and damping columns carry the terms (the
     same object when every beta vanishes).
     """
-    terms = [(int(m), np.broadcast_to(np.asarray(b, dtype=float), sol.omega.shape)) for m, b in terms]
-    terms = [(m, b) for m, b in terms if np.any(b)]
+    terms = _nonzero_terms(sol, terms)
     if not terms:
         return sol
     levels = getattr(sol, "levels", None)
@@ -315,13 +314,8 @@ def with_drags(sol, terms):
     B = sol.damping.copy()
     for mode, beta in terms:
         terms_f = _panel_terms(sol.panels, mode)
-        s, d = terms_f["s"], terms_f["d"]
-        dB = beta[:, None] * d[None, :]  # (n_omega, 3)
-        if levels:
-            from .hydro.richardson import combine
-
-            dc, df = (beta[:, None] * _panel_terms(lv.panels, mode)["d"][None, :] for lv in levels)
-            dB = combine(df, dc, sol.richardson_weight)[0]
+        s = terms_f["s"]
+        dB = _damping_increment(sol, mode, beta)
         p[:, 2 + mode, :] += 1j * (sol.omega * beta * np.ones_like(beta))[:, None] * s[None, :]
         if levels:
             # the smallest smooth correction (a . (n2, n3, n4), on the whole
@@ -337,6 +331,34 @@ def with_drags(sol, terms):
     if levels:
         return replace(sol, pressure=p, damping=B, levels=levels)
     return replace(sol, pressure=p, damping=B)
+
+
+def _nonzero_terms(sol, terms):
+    """``terms`` of :func:`with_drags` as (mode, (n_omega,) beta), those whose beta vanishes left out."""
+    terms = [(int(m), np.broadcast_to(np.asarray(b, dtype=float), sol.omega.shape)) for m, b in terms]
+    return [(m, b) for m, b in terms if np.any(b)]
+
+
+def _damping_increment(sol, mode, beta):
+    """(n_omega, 3) float: the damping column ``mode`` that the drag ``beta`` adds
+    (for an extrapolated solution the combination of its levels' increments)."""
+    dB = beta[:, None] * _panel_terms(sol.panels, mode)["d"][None, :]
+    levels = getattr(sol, "levels", None)
+    if levels:
+        from .hydro.richardson import combine
+
+        dc, df = (beta[:, None] * _panel_terms(lv.panels, mode)["d"][None, :] for lv in levels)
+        dB = combine(df, dc, sol.richardson_weight)[0]
+    return dB
+
+
+def drag_damping(sol, terms):
+    """(n_omega, 3, 3) float: the damping of :func:`with_drags` (``sol``,
+    ``terms``) without building its pressures, the same bits."""
+    B = sol.damping.copy()
+    for mode, beta in _nonzero_terms(sol, terms):
+        B[:, :, mode] += _damping_increment(sol, mode, beta)
+    return B
 
 
 def _solve(Z0, F, D, omega, beta):
@@ -691,8 +713,7 @@ class DampedStations:
     ``stations[i]`` is what :func:`_damp_all` holds at i (the same
     :func:`with_drags` of the same arrays, so the same bits), built anew at
     each access and held by nobody here.  A caller that takes each station
-    once, in turn (:func:`swath_fe.motions.solve_strip`,
-    :func:`swath_fe.cut_loads.cut_loads`), so holds one station's damped
+    once, in turn (:func:`swath_fe.cut_loads.cut_loads`), so holds one station's damped
     pressures (n_omega, 5, n_panels) complex, and its levels', at a time
     instead of every station's: on SWATH 4's grid 4 MB against 170 MB.
     Each access gives a new object, so nothing may key a cache on ``id()``
@@ -707,13 +728,23 @@ class DampedStations:
     def __len__(self) -> int:
         return len(self._solutions)
 
+    def _terms(self, i):
+        if self._vertical is not None:
+            return ((ROLL, self._beta), (HEAVE, self._vertical[i]))
+        return ((ROLL, self._beta),)
+
     def __getitem__(self, i):
         if isinstance(i, slice):
             return tuple(self[k] for k in range(len(self))[i])
-        s = self._solutions[i]
-        if self._vertical is not None:
-            return with_drags(s, ((ROLL, self._beta), (HEAVE, self._vertical[i])))
-        return with_roll_damping(s, self._beta)
+        return with_drags(self._solutions[i], self._terms(i))
+
+    def for_motions(self) -> tuple:
+        """The stations with their damped damping (:func:`drag_damping`) and
+        their potential-flow pressures, shared, not copied: what
+        :func:`swath_fe.motions.solve_strip` reads (added mass, damping,
+        excitation), without building the damped pressures a second time.
+        Not for anything that reads the pressures."""
+        return tuple(replace(s, damping=drag_damping(s, self._terms(i))) for i, s in enumerate(self._solutions))
 
     def __iter__(self):
         return (self[i] for i in range(len(self)))
@@ -863,8 +894,14 @@ def damp_strip(strips, ship, cfg: RollDampingConfig, *, volume_zb=None, amplitud
                                 spectrum_values=np.asarray(spectrum_values, dtype=float))
     lin = replace(lin, b_crit=critical_roll_damping(M, A, C, w))
     vb = None if lin.vertical is None else lin.vertical.beta
-    damp = DampedStations if lazy else _damp_all
-    damped = replace(strips, solutions=damp(strips.solutions, lin.beta, vb))
+    if lazy:
+        stations = DampedStations(strips.solutions, lin.beta, vb)
+        damped = replace(strips, solutions=stations)
+        # the motions read the damping only: the damped pressures are built
+        # once, when the caller's cut_loads takes each station
+        mot = solve_strip(replace(strips, solutions=stations.for_motions()), ship, volume_zb=volume_zb)
+        return damped, mot, lin
+    damped = replace(strips, solutions=_damp_all(strips.solutions, lin.beta, vb))
     mot = solve_strip(damped, ship, volume_zb=volume_zb)
     return damped, mot, lin
 

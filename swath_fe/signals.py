@@ -101,7 +101,7 @@ def raise_deferred(signum, frame):
     exc = pending_interrupt()
     if exc is None:
         return
-    held = time.monotonic() - (_held_since if _held_since is not None else time.monotonic())
+    held = 0.0 if _held_since is None else time.monotonic() - _held_since
     if in_import(frame) and held < MAX_DEFER_SECONDS:
         signal.setitimer(signal.ITIMER_REAL, DEFER_SECONDS)
         return
